@@ -1,0 +1,172 @@
+//! JSON-lines records of the command-line tool (the contract outside tools
+//! use): one problem a line in, one result or error record a line out.
+//!
+//! In: `{"w0":[..],"z0":[..],"rbar":r}` with n = 1..3 and an optional `"id"`
+//! (any JSON value, echoed back). Out: `{"id":..,"T":..,"r0":[..],"case":..,
+//! "c":[c1,c2,c3,c4],"iterations":..}` or `{"id":..,"error":{"kind":..,"message":..}}`.
+
+use crate::dynamic::AnySolution;
+use crate::solver::Case;
+use serde::Serialize;
+use serde_json::Value;
+
+/// One parsed problem line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProblemRecord {
+    /// The caller's identifier, echoed back.
+    pub id: Option<Value>,
+    /// Position relative to the goal.
+    pub w0: Vec<f64>,
+    /// Velocity.
+    pub z0: Vec<f64>,
+    /// Acceleration bound.
+    pub rbar: f64,
+}
+
+/// Why a line could not be read as a problem.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RecordError {
+    /// Not valid JSON (or a number outside f64).
+    #[error("invalid JSON: {0}")]
+    InvalidJson(String),
+    /// Valid JSON but not an object.
+    #[error("expected a JSON object")]
+    NotAnObject,
+    /// A required field is absent.
+    #[error("missing field \"{0}\"")]
+    MissingField(&'static str),
+    /// A field has the wrong type.
+    #[error("field \"{field}\": {message}")]
+    InvalidField {
+        /// The field's name.
+        field: &'static str,
+        /// What is wrong with it.
+        message: String,
+    },
+}
+
+impl RecordError {
+    /// Machine-readable kind for the error record.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            RecordError::InvalidJson(_) => "invalid_json",
+            RecordError::NotAnObject => "not_an_object",
+            RecordError::MissingField(_) => "missing_field",
+            RecordError::InvalidField { .. } => "invalid_field",
+        }
+    }
+}
+
+fn number_array(
+    obj: &serde_json::Map<String, Value>,
+    field: &'static str,
+) -> Result<Vec<f64>, RecordError> {
+    let v = obj.get(field).ok_or(RecordError::MissingField(field))?;
+    let arr = v.as_array().ok_or_else(|| RecordError::InvalidField {
+        field,
+        message: "expected an array of numbers".into(),
+    })?;
+    arr.iter()
+        .enumerate()
+        .map(|(i, x)| {
+            x.as_f64().ok_or_else(|| RecordError::InvalidField {
+                field,
+                message: format!("element {i} is not a number: {x}"),
+            })
+        })
+        .collect()
+}
+
+/// Parses one problem line; on failure also returns the `id` if one could be read.
+pub fn parse_problem(line: &str) -> Result<ProblemRecord, (Option<Value>, RecordError)> {
+    let value: Value =
+        serde_json::from_str(line).map_err(|e| (None, RecordError::InvalidJson(e.to_string())))?;
+    let obj = value.as_object().ok_or((None, RecordError::NotAnObject))?;
+    let id = obj.get("id").cloned();
+    let fail = |e| (id.clone(), e);
+    let w0 = number_array(obj, "w0").map_err(fail)?;
+    let z0 = number_array(obj, "z0").map_err(fail)?;
+    let rbar = obj
+        .get("rbar")
+        .ok_or(RecordError::MissingField("rbar"))
+        .and_then(|v| {
+            v.as_f64().ok_or_else(|| RecordError::InvalidField {
+                field: "rbar",
+                message: format!("not a number: {v}"),
+            })
+        })
+        .map_err(fail)?;
+    Ok(ProblemRecord { id, w0, z0, rbar })
+}
+
+/// A solved line.
+#[derive(Debug, Clone, Serialize)]
+pub struct SolutionRecord {
+    /// The caller's identifier.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub id: Option<Value>,
+    /// Minimum time (s).
+    #[serde(rename = "T")]
+    pub t: f64,
+    /// Optimal acceleration at t = 0, in the input's coordinates (norm rbar).
+    pub r0: Vec<f64>,
+    /// `"rest"`, `"bang_bang"` or `"planar"`.
+    pub case: &'static str,
+    /// The paper's constants c1..c4 (plane coordinates).
+    pub c: [f64; 4],
+    /// Newton iterations (planar case only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
+}
+
+impl SolutionRecord {
+    /// The record of a solution.
+    pub fn new(id: Option<Value>, s: &AnySolution) -> Self {
+        let (case, iterations) = match s.case() {
+            Case::Rest => ("rest", None),
+            Case::BangBang(_) => ("bang_bang", None),
+            Case::Planar { iterations, .. } => ("planar", Some(iterations)),
+        };
+        SolutionRecord {
+            id,
+            t: s.t_final(),
+            r0: s.acceleration(0.0),
+            case,
+            c: s.paper_constants(),
+            iterations,
+        }
+    }
+}
+
+/// The body of an error record.
+#[derive(Debug, Clone, Serialize)]
+pub struct ErrorBody {
+    /// Machine-readable kind.
+    pub kind: &'static str,
+    /// One-line human-readable message.
+    pub message: String,
+}
+
+/// A line that could not be solved.
+#[derive(Debug, Clone, Serialize)]
+pub struct ErrorRecord {
+    /// The caller's identifier, if it could be read.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub id: Option<Value>,
+    /// What went wrong.
+    pub error: ErrorBody,
+}
+
+/// A sampled state of a trajectory.
+#[derive(Debug, Clone, Serialize)]
+pub struct SampleRecord {
+    /// Time (s).
+    pub t: f64,
+    /// Position relative to the goal.
+    pub position: Vec<f64>,
+    /// Velocity.
+    pub velocity: Vec<f64>,
+    /// Acceleration.
+    pub acceleration: Vec<f64>,
+}

@@ -1,0 +1,37 @@
+//! `tangent`: exact minimum-time trajectories for a point mass (a robot's end
+//! effector) under a Euclidean acceleration bound `||a|| <= rbar`.
+//!
+//! The method is Feng & Krogh, "Acceleration-Constrained Time-Optimal Control
+//! in n Dimensions" (IEEE TAC): the motion stays in the plane of the initial
+//! position and velocity ([`plane`]), where the optimal control follows the
+//! bilinear tangent law; its constants solve two equations in two unknowns,
+//! which [`solver`] solves by Newton from a tabulated start. The result is a
+//! [`Solution`] with a closed-form trajectory, and [`verify`] checks it.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! let w0 = Vector3::new(0.4, -0.2, 0.1); // position relative to the goal (m)
+//! let z0 = Vector3::new(0.0, 0.5, 0.0); // velocity (m/s)
+//! let sol = tangent::solve(&w0, &z0, 2.0).unwrap(); // |a| <= 2 m/s^2
+//! let end = sol.state(sol.t_final());
+//! assert!(end.position.norm() < 1e-12 && end.velocity.norm() < 1e-12);
+//! assert!(tangent::verify::verify(&sol).check().is_ok());
+//! ```
+
+pub mod bench;
+pub mod cli;
+pub mod dynamic;
+pub mod error;
+pub mod format;
+pub mod plane;
+pub mod rng;
+pub mod solver;
+pub mod tolerances;
+pub mod verify;
+
+pub use dynamic::{solve_slice, AnySolution};
+pub use error::{InputError, SolveError};
+pub use solver::{solve, Case, Solution, State, TangentLaw};
+
+/// Largest dimension accepted by the slice entry point [`solve_slice`].
+pub const MAX_DYNAMIC_DIM: usize = 3;

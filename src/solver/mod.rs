@@ -1,0 +1,337 @@
+//! The minimum-time solver for `||a|| <= rbar` (Feng & Krogh), in n dimensions.
+//!
+//! [`solve`] reduces the data to the plane of `w0` and `z0` ([`crate::plane`]),
+//! scales to `rbar = 1`, and dispatches on the span: rest, the 1-D bang-bang
+//! case ([`one_d`]), or the planar case ([`planar`]: two unknowns, Newton from
+//! a tabulated start). The result is a [`Solution`]: the minimum time, the
+//! plane, the bilinear tangent law and a closed-form trajectory.
+//!
+//! [`paper`] holds the paper's own method (five equations, continuation),
+//! kept as the reference path.
+
+pub mod integrals;
+pub mod one_d;
+pub mod paper;
+pub mod planar;
+pub(crate) mod table;
+
+use crate::error::{InputError, SolveError};
+use crate::plane::{reduce, Plane, Span};
+use integrals::Line;
+use nalgebra::{Complex, SVector, Vector2};
+
+/// The bilinear tangent law in plane coordinates:
+/// `r(t) = rbar (e + p (T - t)) / |e + p (T - t)|`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TangentLaw {
+    /// Final control direction (unit vector, plane coordinates).
+    pub e: Vector2<f64>,
+    /// Costate slope (1/s, plane coordinates).
+    pub p: Vector2<f64>,
+    /// Minimum time `T` (s).
+    pub t_final: f64,
+    /// The acceleration bound.
+    pub rbar: f64,
+}
+
+impl TangentLaw {
+    /// The paper's constants `c1..c4` of eq. (11)-(12):
+    /// `u(t) = (c1 t - c3, c2 t - c4) / |.|`, with the costate normalized by
+    /// `H = 0`, so that `|(c3 - c1 T, c4 - c2 T)| = 1/rbar` (eq. (17)).
+    /// `(c1, c2)` is the position costate `g` and `(c3, c4) = h(0)`.
+    pub fn paper_constants(&self) -> [f64; 4] {
+        let k = 1.0 / self.rbar;
+        let h0 = (self.e + self.p * self.t_final) * k;
+        [-self.p.x * k, -self.p.y * k, -h0.x, -h0.y]
+    }
+
+    /// Unit control direction at time `t` (plane coordinates); at a zero of
+    /// the costate (the switch of a bang-bang law) the value after it.
+    pub fn direction(&self, t: f64) -> Vector2<f64> {
+        let v = self.e + self.p * (self.t_final - t);
+        let n = v.norm();
+        if n > 0.0 {
+            v / n
+        } else {
+            self.e
+        }
+    }
+}
+
+/// Which case of the solution applies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Case {
+    /// `w0 = z0 = 0`: `T = 0`.
+    Rest,
+    /// Colinear data: single-switch bang-bang along the line of the data.
+    BangBang(one_d::BangBang),
+    /// Independent data: the control turns by less than 180 degrees.
+    Planar {
+        /// Normalized costate slope `P = p T` in the frame where `e = (1, 0)`.
+        p_normalized: [f64; 2],
+        /// Newton iterations used.
+        iterations: usize,
+        /// Final shape residual.
+        residual: f64,
+    },
+}
+
+/// A solved minimum-time problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution<const N: usize> {
+    /// Initial position relative to the goal.
+    pub w0: SVector<f64, N>,
+    /// Initial velocity.
+    pub z0: SVector<f64, N>,
+    /// The plane of the motion (`tau`, `Lambda = tau'`).
+    pub plane: Plane<N>,
+    /// The control law.
+    pub law: TangentLaw,
+    /// The case that produced it.
+    pub case: Case,
+    /// Rotation from the `e = (1, 0)` frame to plane coordinates.
+    pub(crate) rot: Complex<f64>,
+}
+
+/// Position, velocity and acceleration at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State<const N: usize> {
+    /// Time since the start (s).
+    pub t: f64,
+    /// Position relative to the goal.
+    pub position: SVector<f64, N>,
+    /// Velocity.
+    pub velocity: SVector<f64, N>,
+    /// Acceleration (the control, `|a| = rbar` for `0 <= t < T`).
+    pub acceleration: SVector<f64, N>,
+}
+
+impl<const N: usize> Solution<N> {
+    /// Minimum time `T` (s).
+    #[inline]
+    pub fn t_final(&self) -> f64 {
+        self.law.t_final
+    }
+
+    /// The acceleration bound the problem was solved for.
+    #[inline]
+    pub fn rbar(&self) -> f64 {
+        self.law.rbar
+    }
+
+    /// Optimal acceleration at `t` (clamped to `[0, T]`), in R^n.
+    pub fn acceleration(&self, t: f64) -> SVector<f64, N> {
+        if self.law.t_final == 0.0 {
+            return SVector::zeros();
+        }
+        let t = t.clamp(0.0, self.law.t_final);
+        self.plane.lift(&(self.law.direction(t) * self.law.rbar))
+    }
+
+    /// The closed-form state at time `t` (clamped to `[0, T]`): position
+    /// relative to the goal, velocity and acceleration. No integration: the
+    /// state is the integral of the law from `t` to `T` backwards from rest
+    /// at the goal, in closed form.
+    pub fn state(&self, t: f64) -> State<N> {
+        let tf = self.law.t_final;
+        let t = t.clamp(0.0, tf);
+        let s = tf - t; // time to go
+        let (w, z) = self.planar_state(s);
+        State {
+            t,
+            position: self.plane.lift(&w),
+            velocity: self.plane.lift(&z),
+            acceleration: self.acceleration(t),
+        }
+    }
+
+    /// Planar position and velocity with `s` seconds to go.
+    pub(crate) fn planar_state(&self, s: f64) -> (Vector2<f64>, Vector2<f64>) {
+        let rbar = self.law.rbar;
+        let tf = self.law.t_final;
+        let (we, ze) = match self.case {
+            Case::Rest => ([0.0; 2], [0.0; 2]),
+            Case::BangBang(b) => {
+                // In the e frame: u = +1 for the last s1 seconds, -1 before.
+                let s1 = b.s1;
+                if s <= s1 {
+                    ([0.5 * rbar * s * s, 0.0], [-rbar * s, 0.0])
+                } else {
+                    let d = s - s1;
+                    (
+                        [rbar * (s * s1 - 0.5 * s1 * s1 - 0.5 * d * d), 0.0],
+                        [-rbar * (2.0 * s1 - s), 0.0],
+                    )
+                }
+            }
+            Case::Planar { p_normalized, .. } => {
+                let sigma = s / tf;
+                let m = Line::new(p_normalized).moments(sigma);
+                let k = rbar * tf;
+                (
+                    [
+                        k * tf * (sigma * m.m0[0] - m.m1[0]),
+                        k * tf * (sigma * m.m0[1] - m.m1[1]),
+                    ],
+                    [-k * m.m0[0], -k * m.m0[1]],
+                )
+            }
+        };
+        let r = self.rot;
+        let rotate =
+            |v: [f64; 2]| Vector2::new(r.re * v[0] - r.im * v[1], r.im * v[0] + r.re * v[1]);
+        (rotate(we), rotate(ze))
+    }
+
+    /// States sampled every `1/rate_hz` seconds from 0, with a last sample
+    /// at `T` exactly when `T` is not on the grid. `None` if `rate_hz` is not
+    /// a positive finite number or would give more than `1e12` samples.
+    pub fn sample(&self, rate_hz: f64) -> Option<impl Iterator<Item = State<N>> + '_> {
+        if !(rate_hz > 0.0 && rate_hz.is_finite()) {
+            return None;
+        }
+        let tf = self.law.t_final;
+        let n = (tf * rate_hz).floor();
+        if !(n < 1e12) {
+            return None;
+        }
+        let n = n as u64;
+        let tail = (n as f64 / rate_hz < tf).then_some(tf);
+        Some(
+            (0..=n)
+                .map(move |k| (k as f64 / rate_hz).min(tf))
+                .chain(tail)
+                .map(move |t| self.state(t)),
+        )
+    }
+}
+
+/// Validates the input of a solve.
+fn check<const N: usize>(
+    w0: &SVector<f64, N>,
+    z0: &SVector<f64, N>,
+    rbar: f64,
+) -> Result<(), InputError> {
+    if N == 0 {
+        return Err(InputError::UnsupportedDimension(0));
+    }
+    for (field, v) in [("w0", w0), ("z0", z0)] {
+        if let Some((index, &value)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(InputError::NonFinite {
+                field,
+                index,
+                value,
+            });
+        }
+    }
+    if !(rbar > 0.0 && rbar.is_finite()) {
+        return Err(InputError::InvalidBound(rbar));
+    }
+    Ok(())
+}
+
+/// Minimum-time solution from `(w0, z0)` to rest at the origin under
+/// `||r|| <= rbar`. `w0` is the position relative to the goal.
+///
+/// ```
+/// use nalgebra::Vector2;
+/// let s = tangent::solve(&Vector2::new(15.0, 10.0), &Vector2::new(-1.0, 4.0), 1.0).unwrap();
+/// assert!((s.t_final() - 12.641).abs() < 1e-3); // the paper's example
+/// ```
+pub fn solve<const N: usize>(
+    w0: &SVector<f64, N>,
+    z0: &SVector<f64, N>,
+    rbar: f64,
+) -> Result<Solution<N>, SolveError> {
+    check(w0, z0, rbar)?;
+    let red = reduce(w0, z0);
+    // Scaled planar data (rbar = 1).
+    let w = [red.w[0] / rbar, 0.0];
+    let z = [red.z[0] / rbar, red.z[1] / rbar];
+    for (field, m) in [("w0", w[0].abs()), ("z0", z[0].hypot(z[1]))] {
+        if !m.is_finite() || m > 1e300 {
+            return Err(InputError::OutOfRange {
+                field,
+                magnitude: m,
+            }
+            .into());
+        }
+    }
+    let one = Complex::new(1.0, 0.0);
+    let (t_final, e, p, rot, case) = match red.span {
+        Span::Point => (
+            0.0,
+            Vector2::new(1.0, 0.0),
+            Vector2::zeros(),
+            one,
+            Case::Rest,
+        ),
+        Span::Line => {
+            let b = one_d::solve(w[0], z[0]);
+            let e = Vector2::new(b.u_final, 0.0);
+            let p = if b.s1 < b.t_final {
+                -e / b.s1
+            } else {
+                Vector2::zeros()
+            };
+            (
+                b.t_final,
+                e,
+                p,
+                Complex::new(b.u_final, 0.0),
+                Case::BangBang(b),
+            )
+        }
+        Span::Plane => {
+            let g = planar::g_data(w[0], z);
+            let c = planar::solve_shape(g);
+            if !c.converged {
+                return Err(SolveError::NotConverged {
+                    w,
+                    z,
+                    residual: c.residual,
+                });
+            }
+            let pn = c.p;
+            let (a, b) = (Complex::new(c.a[0], c.a[1]), Complex::new(c.b[0], c.b[1]));
+            let zc = Complex::new(z[0], z[1]);
+            let wc = Complex::new(w[0], 0.0);
+            // Read T and the rotation from the better conditioned of the two moments.
+            let nrm = |c: Complex<f64>| c.norm_sqr().sqrt();
+            let (t_final, rot) = if nrm(a) >= nrm(b) {
+                let r = -zc * a.conj();
+                (nrm(zc) / nrm(a), r / nrm(r))
+            } else {
+                let r = wc * b.conj();
+                ((nrm(wc) / nrm(b)).sqrt(), r / nrm(r))
+            };
+            let e = Vector2::new(rot.re, rot.im);
+            let pc = rot * Complex::new(pn[0], pn[1]) / t_final;
+            (
+                t_final,
+                e,
+                Vector2::new(pc.re, pc.im),
+                rot,
+                Case::Planar {
+                    p_normalized: pn,
+                    iterations: c.iterations,
+                    residual: c.residual,
+                },
+            )
+        }
+    };
+    // Back to physical time: T scales with rbar as T(w/rbar, z/rbar; 1).
+    Ok(Solution {
+        w0: *w0,
+        z0: *z0,
+        plane: red.plane,
+        law: TangentLaw {
+            e,
+            p,
+            t_final,
+            rbar,
+        },
+        case,
+        rot,
+    })
+}

@@ -1,0 +1,101 @@
+//! The 1-D (colinear) case: single-switch bang-bang control.
+
+/// Solution of the scalar problem `x' = v, v' = u, |u| <= 1` to `(0, 0)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BangBang {
+    /// Minimum time.
+    pub t_final: f64,
+    /// Time-to-go at the switch (`0 < s1 <= T`); the control is `u_final`
+    /// for the last `s1` seconds and `-u_final` before. `s1 = T` means no switch.
+    pub s1: f64,
+    /// Sign of the control after the switch (the final control), `+-1`.
+    pub u_final: f64,
+}
+
+/// Solves the scalar problem with `rbar = 1` for finite `x`, `v`.
+///
+/// After mirroring so that `x + v|v|/2 >= 0` the control is `-1` then `+1`,
+/// `T = v + 2 S` and the time-to-go at the switch is `S = sqrt(v^2/2 + x)`;
+/// `S^2` is formed with one rounding (fused multiply-add), so states on or
+/// next to the switching surface keep full relative accuracy in `T`.
+pub fn solve(x: f64, v: f64) -> BangBang {
+    if x == 0.0 && v == 0.0 {
+        return BangBang {
+            t_final: 0.0,
+            s1: 0.0,
+            u_final: 1.0,
+        };
+    }
+    let m = if v.mul_add(0.5 * v.abs(), x) >= 0.0 {
+        1.0
+    } else {
+        -1.0
+    };
+    let (x, v) = (m * x, m * v);
+    let s = v.mul_add(0.5 * v, x).max(0.0).sqrt();
+    let t_final = v + 2.0 * s;
+    if s == 0.0 {
+        // On the switching surface moving towards the origin: constant braking.
+        return BangBang {
+            t_final,
+            s1: t_final,
+            u_final: -m,
+        };
+    }
+    BangBang {
+        t_final,
+        s1: s,
+        u_final: m,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Forward simulation of the bang-bang law in closed form, piece by piece.
+    fn simulate(x: f64, v: f64, b: BangBang) -> (f64, f64) {
+        let t1 = b.t_final - b.s1;
+        let u0 = -b.u_final;
+        let (x1, v1) = (x + v * t1 + 0.5 * u0 * t1 * t1, v + u0 * t1);
+        let s = b.s1;
+        (x1 + v1 * s + 0.5 * b.u_final * s * s, v1 + b.u_final * s)
+    }
+
+    #[test]
+    fn reaches_the_origin_from_every_quadrant() {
+        for &(x, v) in &[
+            (1.0, 0.0),
+            (-1.0, 0.0),
+            (0.0, 1.0),
+            (0.0, -1.0),
+            (3.0, -1.0),
+            (-2.0, 5.0),
+            (0.5, -1.0),
+            (-0.5, 1.0),
+        ] {
+            let b = solve(x, v);
+            let (xf, vf) = simulate(x, v, b);
+            assert!(
+                xf.abs() < 1e-12 && vf.abs() < 1e-12,
+                "({x}, {v}) -> ({xf}, {vf}) with {b:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn paper_row_alpha_zero() {
+        // Table I, alpha = 0: x = sqrt(325), v = -sqrt(17), T = 6.1779, switch at 1.027.
+        let b = solve(325f64.sqrt(), -(17f64.sqrt()));
+        assert!((b.t_final - 6.1779).abs() < 5e-5);
+        assert!((b.t_final - b.s1 - 1.027).abs() < 1e-3);
+    }
+
+    #[test]
+    fn on_the_switching_surface_brakes_without_switching() {
+        let b = solve(-0.5, 1.0);
+        assert_eq!((b.t_final, b.s1, b.u_final), (1.0, 1.0, -1.0));
+        let b = solve(0.5, -1.0);
+        assert_eq!((b.t_final, b.s1, b.u_final), (1.0, 1.0, 1.0));
+    }
+}

@@ -1,0 +1,288 @@
+//! The fast planar solver: two unknowns, Newton on a smooth parametrization.
+//!
+//! The data enter only through the shape invariant
+//! `J = z conj(w) / |w|^(3/2)` (scaled problem, `rbar = 1`), a complex number
+//! invariant under rotation and time scaling; the model value of the control
+//! with final direction `e = 1` and costate slope `P` is
+//! `J(P) = -A(P) conj(B(P)) / |B(P)|^(3/2)`.
+//!
+//! Unknowns: `L = log(1 + P) = xi + i y` with `y in (0, 2 pi)` written as
+//! `y = 2 pi / (1 + exp(-eta))`. In `(xi, eta)` every optimal control is a
+//! finite point: the bang-bang controls (data colinear) are the line
+//! `y = pi`, and the set that collapses onto the 1-D switching surface
+//! `J = -sqrt 2` (constant control) is at infinity. The residual is
+//! `R = log((J(P) + sqrt 2) / (J_data + sqrt 2))`, whose Jacobian stays
+//! regular near the switching surface (polar coordinates about it) and near
+//! `w = 0` or `z = 0` (where `J` has a pole or a zero).
+
+use super::integrals::{FullMoments, Line, V2};
+use super::table;
+use crate::tolerances;
+use nalgebra::Complex;
+use std::f64::consts::{SQRT_2, TAU};
+
+type C64 = Complex<f64>;
+
+/// Unknowns of the shape equations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shape {
+    /// `Re log(1 + P)`.
+    pub xi: f64,
+    /// Logit of `Im log(1 + P) / (2 pi)`.
+    pub eta: f64,
+}
+
+impl Shape {
+    /// The costate slope `P` (normalized time, `e = 1` frame).
+    #[inline]
+    pub fn p(&self) -> V2 {
+        self.geometry().p
+    }
+
+    /// `Im log(1 + P)` in `(0, 2 pi)`.
+    #[inline]
+    pub fn y(&self) -> f64 {
+        TAU / (1.0 + (-self.eta).exp())
+    }
+
+    /// `P`, `f = 1 + P` and `y`, sharing one `exp` and one `sin_cos`.
+    #[inline]
+    fn geometry(&self) -> Geometry {
+        let y = self.y();
+        let (s, c) = y.sin_cos();
+        let r = self.xi.exp();
+        // cos y - 1 without cancellation near y = 0 or 2 pi.
+        let cm1 = if c > 0.0 { -s * s / (1.0 + c) } else { c - 1.0 };
+        let p = [self.xi.exp_m1().mul_add(c, cm1), r * s];
+        Geometry {
+            p,
+            f: C64::new(r * c, r * s),
+            y,
+        }
+    }
+}
+
+struct Geometry {
+    p: V2,
+    f: C64,
+    y: f64,
+}
+
+/// Shape invariant of the model and its derivatives in the unknowns.
+pub(crate) struct Eval {
+    /// `J(P) + sqrt 2`.
+    pub g: C64,
+    /// `dG/dxi`, `dG/deta`.
+    pub dg: [C64; 2],
+    /// The moments at this `P`.
+    pub moments: FullMoments,
+    /// `P` itself.
+    pub p: V2,
+    /// `dP/dxi`, `dP/deta` (as complex numbers).
+    pub dp: [C64; 2],
+}
+
+#[inline]
+fn cx(v: V2) -> C64 {
+    C64::new(v[0], v[1])
+}
+
+/// Evaluates `G = J(P) + sqrt 2` and its Jacobian in `(xi, eta)`.
+pub(crate) fn eval(shape: Shape) -> Eval {
+    let geo = shape.geometry();
+    let m = Line::new(geo.p).full();
+    let a = cx(m.a);
+    let b = cx(m.b);
+    let nb2 = b.norm_sqr();
+    let nb = nb2.sqrt();
+    // |B|^(-3/2)
+    let k = 1.0 / (nb * nb.sqrt()); // |B|^(-3/2)
+    let j = -a * b.conj() * k;
+    let mut dj = [C64::new(0.0, 0.0); 2];
+    for (col, djc) in dj.iter_mut().enumerate() {
+        let da = C64::new(m.da[0][col], m.da[1][col]);
+        let db = C64::new(m.db[0][col], m.db[1][col]);
+        let bdb = b.re * db.re + b.im * db.im;
+        *djc = -(da * b.conj() + a * db.conj()) * k + j * (-1.5 * bdb / nb2);
+    }
+    // dP/dxi = f, dP/dy = i f, dy/deta = y (2 pi - y) / (2 pi).
+    let (y, f) = (geo.y, geo.f);
+    let dxi = dj[0] * f.re + dj[1] * f.im;
+    let dy = -dj[0] * f.im + dj[1] * f.re;
+    let dy_deta = y * (TAU - y) / TAU;
+    Eval {
+        g: j + SQRT_2,
+        dg: [dxi, dy * dy_deta],
+        moments: m,
+        p: geo.p,
+        dp: [f, C64::new(-f.im, f.re) * dy_deta],
+    }
+}
+
+/// Result of the Newton iteration.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Converged {
+    pub shape: Shape,
+    /// `P` at the solution.
+    pub p: V2,
+    /// `A(P)`.
+    pub a: V2,
+    /// `B(P)`.
+    pub b: V2,
+    pub residual: f64,
+    pub iterations: usize,
+    pub converged: bool,
+}
+
+/// `J_data + sqrt 2` for the scaled planar data `w = (wx, 0)`, `wx > 0`,
+/// `z = (z1, z2)`, computed without cancellation near the switching surface.
+#[inline]
+pub(crate) fn g_data(wx: f64, z: V2) -> C64 {
+    let sw = wx.sqrt();
+    let s2w = SQRT_2 * sw; // sqrt(2 wx)
+    let re = if z[0] < 0.0 {
+        // z1 + sqrt(2 wx) = (z1^2 - 2 wx) / (z1 - sqrt(2 wx))
+        let num = z[0].mul_add(z[0], -2.0 * wx);
+        num / (z[0] - s2w)
+    } else {
+        z[0] + s2w
+    };
+    C64::new(re / sw, z[1] / sw)
+}
+
+/// Solves the shape equations `J(P) = J_data` by damped Newton from `start`.
+pub(crate) fn newton(g_d: C64, start: Shape) -> Converged {
+    newton_limited(g_d, start, tolerances::MAX_NEWTON_ITERATIONS)
+}
+
+/// [`newton`] with an explicit iteration limit.
+pub(crate) fn newton_limited(g_d: C64, start: Shape, max_iterations: usize) -> Converged {
+    let inv_gd = 1.0 / g_d;
+    let gd_norm = g_d.norm_sqr().sqrt();
+    // R = log(G / G_d), or G / G_d - 1 close to the root (same root, same
+    // Newton steps to first order, no logarithm).
+    let residual_of = |g: C64| -> (C64, bool) {
+        let q = g * inv_gd;
+        let lin = q - 1.0;
+        if lin.norm_sqr() < 0.0625 {
+            (lin, true)
+        } else {
+            (C64::new(0.5 * q.norm_sqr().ln(), q.im.atan2(q.re)), false)
+        }
+    };
+    let norm = |r: C64| r.norm_sqr().sqrt();
+    let mut shape = start;
+    let mut ev = eval(shape);
+    let (mut r, mut linear) = residual_of(ev.g);
+    let mut rn = norm(r);
+    let mut it = 0;
+    while it < max_iterations && rn > tolerances::SHAPE_RESIDUAL {
+        it += 1;
+        // dR = dG / G_d (linear form) or dG / G (logarithmic form).
+        let scale = if linear { inv_gd } else { 1.0 / ev.g };
+        let c0 = ev.dg[0] * scale;
+        let c1 = ev.dg[1] * scale;
+        let det = c0.re * c1.im - c1.re * c0.im;
+        if !(det.is_finite() && det != 0.0) {
+            break;
+        }
+        let sx = -(c1.im * r.re - c1.re * r.im) / det;
+        let se = -(-c0.im * r.re + c0.re * r.im) / det;
+        #[cfg(test)]
+        if std::env::var_os("TANGENT_TRACE").is_some() {
+            eprintln!(
+                "it {it} xi {:.6} eta {:.6} |R| {:.3e} step ({:.3e},{:.3e}) det {:.3e} g {:?}",
+                shape.xi, shape.eta, rn, sx, se, det, ev.g
+            );
+        }
+        if rn < tolerances::NEWTON_FINAL_STEP {
+            // Newton's error after this step is of the order rn^2: apply it
+            // and correct P, A and B to first order instead of re-evaluating.
+            let dp = ev.dp[0] * sx + ev.dp[1] * se;
+            let m = &ev.moments;
+            let lin = |v: V2, d: &super::integrals::M2| {
+                [
+                    v[0] + d[0][0] * dp.re + d[0][1] * dp.im,
+                    v[1] + d[1][0] * dp.re + d[1][1] * dp.im,
+                ]
+            };
+            return Converged {
+                shape: Shape {
+                    xi: shape.xi + sx,
+                    eta: shape.eta + se,
+                },
+                p: [ev.p[0] + dp.re, ev.p[1] + dp.im],
+                a: lin(m.a, &m.da),
+                b: lin(m.b, &m.db),
+                residual: rn * rn,
+                iterations: it,
+                converged: true,
+            };
+        }
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..40 {
+            let trial = Shape {
+                xi: shape.xi + lambda * sx,
+                eta: shape.eta + lambda * se,
+            };
+            let ev_t = eval(trial);
+            let (r_t, lin_t) = residual_of(ev_t.g);
+            if norm(r_t) < rn {
+                shape = trial;
+                ev = ev_t;
+                r = r_t;
+                linear = lin_t;
+                accepted = true;
+                break;
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+        let previous = rn;
+        rn = norm(r);
+        // Quadratic convergence has ended once a full step gains less than a
+        // factor 4 near the rounding floor: stop instead of chasing noise.
+        if rn < 1e3 * noise(&ev, gd_norm) && rn > 0.25 * previous {
+            break;
+        }
+    }
+    let floor = noise(&ev, gd_norm);
+    Converged {
+        shape,
+        p: ev.p,
+        a: ev.moments.a,
+        b: ev.moments.b,
+        residual: rn,
+        iterations: it,
+        converged: rn <= tolerances::SHAPE_RESIDUAL.max(tolerances::SHAPE_NOISE_FACTOR * floor),
+    }
+}
+
+/// Estimated rounding level of the residual at this evaluation: the moments
+/// carry absolute errors of a few ulps, which `J = -A conj(B) / |B|^1.5`
+/// amplifies by `1/|A|` and `1/|B|`, and `G = J + sqrt 2` by `1/|G|`
+/// (taken at the data, `|G_data|`, which the converged model value equals).
+#[inline]
+fn noise(ev: &Eval, gd_norm: f64) -> f64 {
+    let a = ev.moments.a[0]
+        .mul_add(ev.moments.a[0], ev.moments.a[1] * ev.moments.a[1])
+        .sqrt();
+    let b = ev.moments.b[0]
+        .mul_add(ev.moments.b[0], ev.moments.b[1] * ev.moments.b[1])
+        .sqrt();
+    let j = (ev.g - SQRT_2).norm_sqr().sqrt();
+    f64::EPSILON * (SQRT_2 + j * (1.0 / a + 1.5 / b)) / gd_norm
+}
+
+/// Solves the shape equations with the tabulated start.
+pub(crate) fn solve_shape(g_d: C64) -> Converged {
+    let start = table::start(g_d);
+    newton(g_d, start)
+}
+#[doc(hidden)]
+pub fn eval_pub(s: Shape) -> Complex<f64> {
+    eval(s).g
+}

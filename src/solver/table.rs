@@ -1,0 +1,344 @@
+//! Start values for Newton, tabulated once over the shape of the data.
+//!
+//! The table maps `(rho, theta) = (ln|G|, arg G)`, `G = J_data + sqrt 2`,
+//! to the unknowns `(xi, eta)` of [`super::planar`]. Polar coordinates about
+//! `J = -sqrt 2` (the 1-D switching surface) make the inverse map regular:
+//! approaching the surface, the solution moves off along straight lines in
+//! `(xi, eta)` as `rho -> -inf`, which linear extrapolation below the table
+//! follows. Above the table the solution tends to the pole of `J` (`w0 = 0`)
+//! and the last row is used. Only `theta in [0, pi]` is stored (the planar
+//! reduction makes `Im J >= 0`); the other half follows by reflection.
+//!
+//! The table is built on first use by Newton with continuation from seeds of
+//! the forward map (a few milliseconds) and is then read-only.
+
+#[cfg(test)]
+use super::planar::newton;
+use super::planar::{eval, newton_limited, Shape};
+use nalgebra::Complex;
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+const RHO_MIN: f64 = -20.0;
+const RHO_MAX: f64 = 12.0;
+const RHO_STEP: f64 = 0.25;
+const N_RHO: usize = ((RHO_MAX - RHO_MIN) / RHO_STEP) as usize + 1;
+const N_THETA: usize = 65;
+const THETA_STEP: f64 = PI / (N_THETA - 1) as f64;
+
+/// The tabulated inverse map.
+pub(crate) struct Table {
+    /// `node[i * N_THETA + j] = (xi, eta)` at `rho_i`, `theta_j`.
+    node: Vec<[f64; 2]>,
+}
+
+static TABLE: OnceLock<Table> = OnceLock::new();
+
+/// The shared table, built on first use.
+pub(crate) fn get() -> &'static Table {
+    TABLE.get_or_init(Table::build)
+}
+
+/// Newton start for data with `G = J_data + sqrt 2`.
+#[inline]
+pub(crate) fn start(g: Complex<f64>) -> Shape {
+    let t = get();
+    let rho = 0.5 * g.norm_sqr().ln();
+    let theta = g.im.atan2(g.re);
+    let (theta, flip) = if theta < 0.0 {
+        (-theta, true)
+    } else {
+        (theta, false)
+    };
+    let s = t.interpolate(rho, theta);
+    if flip {
+        Shape {
+            xi: s.xi,
+            eta: -s.eta,
+        }
+    } else {
+        s
+    }
+}
+
+#[inline]
+fn catmull_rom(p: [f64; 4], t: f64) -> f64 {
+    let t2 = t * t;
+    let t3 = t2 * t;
+    0.5 * ((2.0 * p[1])
+        + (-p[0] + p[2]) * t
+        + (2.0 * p[0] - 5.0 * p[1] + 4.0 * p[2] - p[3]) * t2
+        + (-p[0] + 3.0 * p[1] - 3.0 * p[2] + p[3]) * t3)
+}
+
+impl Table {
+    #[inline]
+    fn at(&self, i: usize, j: usize) -> [f64; 2] {
+        self.node[i * N_THETA + j]
+    }
+
+    fn interpolate(&self, rho: f64, theta: f64) -> Shape {
+        let ft = (theta / THETA_STEP).clamp(0.0, (N_THETA - 1) as f64);
+        let j = (ft as usize).min(N_THETA - 2);
+        let tt = ft - j as f64;
+        let fr = (rho - RHO_MIN) / RHO_STEP;
+        if !(fr >= 0.0) {
+            // Below the table: extrapolate linearly from its first two rows.
+            let fr = if fr.is_finite() { fr } else { -1e6 };
+            let a = self.row_value(0, j, tt);
+            let b = self.row_value(1, j, tt);
+            return Shape {
+                xi: a[0] + fr * (b[0] - a[0]),
+                eta: a[1] + fr * (b[1] - a[1]),
+            };
+        }
+        if fr >= (N_RHO - 1) as f64 {
+            let v = self.row_value(N_RHO - 1, j, tt);
+            return Shape {
+                xi: v[0],
+                eta: v[1],
+            };
+        }
+        let i = (fr as usize).min(N_RHO - 2);
+        let tr = fr - i as f64;
+        let mut rows = [[0.0; 2]; 4];
+        for (k, row) in rows.iter_mut().enumerate() {
+            let ii = (i as isize + k as isize - 1).clamp(0, N_RHO as isize - 1) as usize;
+            *row = self.row_value(ii, j, tt);
+        }
+        Shape {
+            xi: catmull_rom([rows[0][0], rows[1][0], rows[2][0], rows[3][0]], tr),
+            eta: catmull_rom([rows[0][1], rows[1][1], rows[2][1], rows[3][1]], tr),
+        }
+    }
+
+    /// Catmull-Rom along theta within row `i`, between nodes `j` and `j + 1`.
+    #[inline]
+    fn row_value(&self, i: usize, j: usize, t: f64) -> [f64; 2] {
+        let jm = j.saturating_sub(1);
+        let jp = (j + 2).min(N_THETA - 1);
+        let (a, b, c, d) = (
+            self.at(i, jm),
+            self.at(i, j),
+            self.at(i, j + 1),
+            self.at(i, jp),
+        );
+        [
+            catmull_rom([a[0], b[0], c[0], d[0]], t),
+            catmull_rom([a[1], b[1], c[1], d[1]], t),
+        ]
+    }
+
+    fn target(i: usize, j: usize) -> Complex<f64> {
+        let rho = RHO_MIN + i as f64 * RHO_STEP;
+        Complex::from_polar(rho.exp(), j as f64 * THETA_STEP)
+    }
+
+    fn build() -> Table {
+        let n = N_RHO * N_THETA;
+        // Seeds from the forward map over the half strip y in [pi, 2 pi).
+        let mut seed: Vec<Option<([f64; 2], f64)>> = vec![None; n];
+        let mut xi = -30.0;
+        while xi <= 30.0 {
+            let mut eta = 0.0;
+            while eta <= 30.0 {
+                let g = eval(Shape { xi, eta }).g;
+                let (rho, theta) = (g.norm().ln(), g.arg());
+                // Seeds whose G is lost in rounding (J + sqrt 2 cancels) say nothing.
+                if rho > RHO_MIN - 1.0 && rho.is_finite() && theta >= 0.0 {
+                    let fr = (rho - RHO_MIN) / RHO_STEP;
+                    let ft = theta / THETA_STEP;
+                    let (i, j) = (fr.round(), ft.round());
+                    if i >= 0.0 && (i as usize) < N_RHO && (j as usize) < N_THETA {
+                        let dist = (fr - i).hypot(ft - j);
+                        let k = i as usize * N_THETA + j as usize;
+                        if seed[k].is_none_or(|(_, dd)| dist < dd) {
+                            seed[k] = Some(([xi, eta], dist));
+                        }
+                    }
+                }
+                eta += 0.25;
+            }
+            xi += 0.25;
+        }
+        #[cfg(test)]
+        let t0 = std::time::Instant::now();
+        let mut node: Vec<Option<[f64; 2]>> = vec![None; n];
+        let solve = |i: usize, j: usize, s: [f64; 2]| -> Option<[f64; 2]> {
+            let c = newton_limited(
+                Table::target(i, j),
+                Shape {
+                    xi: s[0],
+                    eta: s[1],
+                },
+                12,
+            );
+            c.converged.then_some([c.shape.xi, c.shape.eta])
+        };
+        for k in 0..n {
+            if let Some((s, _)) = seed[k] {
+                node[k] = solve(k / N_THETA, k % N_THETA, s);
+            }
+        }
+        #[cfg(test)]
+        eprintln!("seeds+seed solves {:?}", t0.elapsed());
+        // Fill the rest by continuation from solved neighbours, sweeping until
+        // done; a node is retried only when a neighbour was solved since.
+        let mut tried: Vec<u32> = vec![0; n];
+        for sweep in 0.. {
+            let mut progress = false;
+            let mut missing = false;
+            // Alternate the direction so that continuation runs both ways in one pass each.
+            for kk in 0..n {
+                let k = if sweep % 2 == 0 { kk } else { n - 1 - kk };
+                if node[k].is_some() {
+                    continue;
+                }
+                let (i, j) = (k / N_THETA, k % N_THETA);
+                let solved_neighbours = [
+                    i.checked_sub(1).map(|i| i * N_THETA + j),
+                    (i + 1 < N_RHO).then(|| (i + 1) * N_THETA + j),
+                    j.checked_sub(1).map(|_| k - 1),
+                    (j + 1 < N_THETA).then(|| k + 1),
+                ]
+                .iter()
+                .flatten()
+                .filter(|&&nb| node[nb].is_some())
+                .count() as u32;
+                if solved_neighbours <= tried[k] {
+                    missing = true;
+                    continue;
+                }
+                tried[k] = solved_neighbours;
+                let mut neighbours = Vec::with_capacity(4);
+                if i > 0 {
+                    neighbours.push((i - 1) * N_THETA + j);
+                }
+                if i + 1 < N_RHO {
+                    neighbours.push((i + 1) * N_THETA + j);
+                }
+                if j > 0 {
+                    neighbours.push(k - 1);
+                }
+                if j + 1 < N_THETA {
+                    neighbours.push(k + 1);
+                }
+                for nb in neighbours {
+                    if let Some(s) = node[nb] {
+                        if let Some(v) = solve(i, j, s) {
+                            node[k] = Some(v);
+                            progress = true;
+                            break;
+                        }
+                    }
+                }
+                missing |= node[k].is_none();
+            }
+            #[cfg(test)]
+            eprintln!("sweep {sweep} {:?}", t0.elapsed());
+            if !missing || !progress {
+                break;
+            }
+        }
+        #[cfg(test)]
+        {
+            let seeded = seed.iter().filter(|s| s.is_some()).count();
+            let solved = node.iter().filter(|s| s.is_some()).count();
+            eprintln!("table: {n} nodes, {seeded} seeded, {solved} solved");
+            for j in (0..N_THETA).step_by(8) {
+                let row: String = (0..N_RHO)
+                    .step_by(6)
+                    .map(|i| {
+                        if node[i * N_THETA + j].is_some() {
+                            '#'
+                        } else {
+                            '.'
+                        }
+                    })
+                    .collect();
+                eprintln!("theta {j:2}: {row}");
+            }
+        }
+        // A node that could not be solved (none is expected) takes its nearest solved row value.
+        let mut out = vec![[0.0; 2]; n];
+        for k in 0..n {
+            out[k] = node[k]
+                .or_else(|| {
+                    (0..N_RHO)
+                        .filter_map(|i| node[i * N_THETA + k % N_THETA])
+                        .next()
+                })
+                .unwrap_or([0.0, 0.0]);
+        }
+        Table { node: out }
+    }
+
+    /// Nodes that the build could not solve (for tests).
+    #[cfg(test)]
+    fn unsolved(&self) -> usize {
+        (0..N_RHO * N_THETA)
+            .filter(|&k| {
+                let c = newton(
+                    Table::target(k / N_THETA, k % N_THETA),
+                    Shape {
+                        xi: self.node[k][0],
+                        eta: self.node[k][1],
+                    },
+                );
+                !c.converged
+            })
+            .count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dump() {
+        let t = get();
+        for i in 145..152 {
+            let row: String = (0..8)
+                .map(|j| format!(" ({:.3},{:.3})", t.at(i, j)[0], t.at(i, j)[1]))
+                .collect();
+            eprintln!("rho {:.2}: {row}", RHO_MIN + i as f64 * RHO_STEP);
+        }
+        let g = Complex::new(1.569, 0.341);
+        let s = start(g);
+        eprintln!("start {:?}", s);
+        let c = newton(g, s);
+        eprintln!("=> {:?} {} {}", c.shape, c.residual, c.converged);
+    }
+    #[test]
+    fn trace() {
+        let t = |rho: f64, th: f64, s: [f64; 2]| {
+            let c = newton(
+                Complex::from_polar(rho.exp(), th),
+                Shape {
+                    xi: s[0],
+                    eta: s[1],
+                },
+            );
+            eprintln!(
+                "=> rho {rho} th {th}: {:?} res {:e} it {}",
+                c.shape, c.residual, c.iterations
+            );
+            c.shape
+        };
+        let s = t(-5.0, 1.5, [0.0, 0.0]);
+        let s = t(-6.0, 1.5, [s.xi, s.eta]);
+        let s = t(-8.0, 1.5, [s.xi, s.eta]);
+        let _ = t(-10.0, 1.5, [s.xi, s.eta]);
+        let s = t(3.0, 1.5, [0.0, 0.0]);
+        let s = t(4.0, 1.5, [s.xi, s.eta]);
+        let _ = t(5.0, 1.5, [s.xi, s.eta]);
+    }
+    #[test]
+    fn every_node_is_a_solution() {
+        let t = std::time::Instant::now();
+        let table = get();
+        eprintln!("table built in {:?}", t.elapsed());
+        assert_eq!(table.unsolved(), 0);
+    }
+}

@@ -1,0 +1,192 @@
+//! Verification of a solution: is the state reached, the bound respected,
+//! and are the optimality conditions met?
+//!
+//! [`verify`] recomputes everything from the [`Solution`] alone and returns
+//! the residuals; [`Verification::check`] compares them with the contract in
+//! [`crate::tolerances`].
+
+use crate::solver::{one_d, Case, Solution};
+use crate::tolerances;
+use nalgebra::Vector2;
+use std::f64::consts::PI;
+
+/// Residuals of a solution (all dimensionless).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Verification {
+    /// `|w(0) - w0| / (rbar T^2) + |z(0) - z0| / (rbar T)`, with `w(0), z(0)`
+    /// the closed-form trajectory at `t = 0`.
+    pub start_error: f64,
+    /// The same measure of `(w(T), z(T))` against rest at the goal.
+    pub end_error: f64,
+    /// Largest `| |r(t)| - rbar | / rbar` over 65 instants in `[0, T)`.
+    pub control_norm_error: f64,
+    /// Hamiltonian at `t = 0`, `1 + g.z0 + h(0).r(0)` (zero when optimal).
+    pub hamiltonian: f64,
+    /// Paper eq. (17), `1 - rbar |h(T)|`.
+    pub transversality: f64,
+    /// Largest 1-D projection bound `max_d T1(d.w0, d.z0; rbar)` found (a lower bound on T).
+    pub lower_bound: f64,
+    /// Stop-then-go time, an upper bound on T.
+    pub upper_bound: f64,
+    /// The minimum time being checked.
+    pub t_final: f64,
+    /// Total turn of the control direction (radians); `pi` only for bang-bang.
+    pub turn: f64,
+    /// Whether the solution is the bang-bang (colinear) case.
+    pub bang_bang: bool,
+}
+
+/// Which part of the contract a solution violates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Violation {
+    /// The closed-form trajectory does not start at the data.
+    #[error("trajectory does not start at the initial state")]
+    Start,
+    /// The closed-form trajectory does not end at rest at the goal.
+    #[error("trajectory does not end at rest at the goal")]
+    End,
+    /// The control does not have norm `rbar`.
+    #[error("control norm differs from rbar")]
+    ControlNorm,
+    /// `H(0) != 0` or eq. (17) fails.
+    #[error("optimality conditions (H = 0, eq. (17)) fail")]
+    Optimality,
+    /// `T` below the 1-D lower bound or above the stop-then-go bound.
+    #[error("T outside its lower and upper bounds")]
+    TimeBounds,
+    /// The control turns by 180 degrees or more (planar case).
+    #[error("control turns by 180 degrees or more")]
+    Turn,
+}
+
+impl Verification {
+    /// Checks the residuals against the contract of [`crate::tolerances`].
+    pub fn check(&self) -> Result<(), Violation> {
+        use tolerances::*;
+        if !(self.start_error <= STATE_RESIDUAL) {
+            return Err(Violation::Start);
+        }
+        if !(self.end_error <= STATE_RESIDUAL) {
+            return Err(Violation::End);
+        }
+        if !(self.control_norm_error <= CONTROL_NORM) {
+            return Err(Violation::ControlNorm);
+        }
+        if !(self.hamiltonian.abs() <= TRANSVERSALITY
+            && self.transversality.abs() <= TRANSVERSALITY)
+        {
+            return Err(Violation::Optimality);
+        }
+        let slack = TIME_BOUND_SLACK * self.t_final;
+        if !(self.t_final >= self.lower_bound - slack && self.t_final <= self.upper_bound + slack) {
+            return Err(Violation::TimeBounds);
+        }
+        let turn_limit = if self.bang_bang { PI } else { PI - TURN_SLACK };
+        if !(self.turn <= turn_limit) {
+            return Err(Violation::Turn);
+        }
+        Ok(())
+    }
+}
+
+/// Largest 1-D projection bound over directions in the plane of the motion:
+/// for every unit `d`, `T >= T1(d.w0, d.z0; rbar)` since `|d.r| <= rbar`.
+/// A coarse scan and a golden-section refinement; any value found is a valid
+/// lower bound.
+pub fn projection_lower_bound(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> f64 {
+    let t1 = |phi: f64| {
+        let d = Vector2::new(phi.cos(), phi.sin());
+        one_d::solve(d.dot(&w) / rbar, d.dot(&z) / rbar).t_final
+    };
+    let n = 256;
+    let (mut best, mut arg) = (0.0, 0.0);
+    for k in 0..n {
+        let phi = 2.0 * PI * k as f64 / n as f64;
+        let v = t1(phi);
+        if v > best {
+            best = v;
+            arg = phi;
+        }
+    }
+    let h = 2.0 * PI / n as f64;
+    let (mut a, mut b) = (arg - h, arg + h);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..60 {
+        let (c, d) = (b - g * (b - a), a + g * (b - a));
+        if t1(c) > t1(d) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    best.max(t1(0.5 * (a + b)))
+}
+
+/// Stop-then-go time: brake to rest, then a rest-to-rest 1-D move.
+pub fn stop_then_go_bound(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> f64 {
+    let nz = z.norm();
+    let stop = w + z * (nz / (2.0 * rbar));
+    nz / rbar + 2.0 * (stop.norm() / rbar).sqrt()
+}
+
+/// Recomputes every residual of the solution.
+pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
+    let law = sol.law;
+    let (tf, rbar) = (law.t_final, law.rbar);
+    let w = sol.plane.project(&sol.w0);
+    let z = sol.plane.project(&sol.z0);
+    let lower_bound = projection_lower_bound(w, z, rbar);
+    let upper_bound = stop_then_go_bound(w, z, rbar);
+    let bang_bang = matches!(sol.case, Case::BangBang(_));
+    if tf == 0.0 {
+        return Verification {
+            start_error: sol.w0.norm() + sol.z0.norm(),
+            end_error: 0.0,
+            control_norm_error: 0.0,
+            hamiltonian: 0.0,
+            transversality: 0.0,
+            lower_bound,
+            upper_bound,
+            t_final: 0.0,
+            turn: 0.0,
+            bang_bang,
+        };
+    }
+    let err = |dw: f64, dz: f64| dw / (rbar * tf * tf) + dz / (rbar * tf);
+    let s0 = sol.state(0.0);
+    let start_error = err((s0.position - sol.w0).norm(), (s0.velocity - sol.z0).norm());
+    let s1 = sol.state(tf);
+    let end_error = err(s1.position.norm(), s1.velocity.norm());
+    let control_norm_error = (0..65)
+        .map(|k| {
+            let t = tf * k as f64 / 65.0;
+            ((sol.acceleration(t).norm() - rbar) / rbar).abs()
+        })
+        .fold(0.0, f64::max);
+    let c = law.paper_constants();
+    let g = Vector2::new(c[0], c[1]);
+    let h0 = Vector2::new(c[2], c[3]);
+    let ht = h0 - g * tf;
+    let hamiltonian = 1.0 + g.dot(&z) - rbar * h0.norm();
+    let transversality = 1.0 - rbar * ht.norm();
+    let u0 = law.e + law.p * tf;
+    let turn = (law.e.perp(&u0)).atan2(law.e.dot(&u0)).abs();
+    let turn = if bang_bang && matches!(sol.case, Case::BangBang(b) if b.s1 < b.t_final) {
+        PI
+    } else {
+        turn
+    };
+    Verification {
+        start_error,
+        end_error,
+        control_norm_error,
+        hamiltonian,
+        transversality,
+        lower_bound,
+        upper_bound,
+        t_final: tf,
+        turn,
+        bang_bang,
+    }
+}
