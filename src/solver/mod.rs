@@ -113,6 +113,30 @@ impl<const N: usize> Solution<N> {
         self.law.t_final
     }
 
+    /// The paper's constants `c1..c4` in the input's coordinates, for n = 2
+    /// (eq. (12): `u(t) = (c1 t - c3, c2 t - c4) / |.|`); for other n, the
+    /// position costate `g` and `h(0)` are [`Solution::costate`].
+    pub fn costate_constants(&self) -> [f64; 4] {
+        let (g, h0) = self.costate();
+        [
+            g[0],
+            if N > 1 { g[1] } else { 0.0 },
+            h0[0],
+            if N > 1 { h0[1] } else { 0.0 },
+        ]
+    }
+
+    /// The costate in the input's coordinates, normalized by `H = 0`: the
+    /// position costate `g` (constant) and the velocity costate `h(0)`, with
+    /// `h(t) = h(0) - g t` and `r = -rbar h / |h|`.
+    pub fn costate(&self) -> (SVector<f64, N>, SVector<f64, N>) {
+        let c = self.law.paper_constants();
+        (
+            self.plane.lift(&Vector2::new(c[0], c[1])),
+            self.plane.lift(&Vector2::new(c[2], c[3])),
+        )
+    }
+
     /// The acceleration bound the problem was solved for.
     #[inline]
     pub fn rbar(&self) -> f64 {
