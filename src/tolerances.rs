@@ -12,7 +12,8 @@ pub const SHAPE_RESIDUAL: f64 = 4.0 * f64::EPSILON;
 /// A Newton step taken from a shape residual below this is the last: its
 /// error is of the order of the residual squared (below `1e-18` here), so it
 /// is applied with a first-order correction of `P`, `A` and `B` instead of a
-/// new evaluation.
+/// new evaluation. Not used near the switching surface (`|J + sqrt 2| <
+/// 1e-3`), where the second-order term is large.
 pub const NEWTON_FINAL_STEP: f64 = 1e-9;
 
 /// Most Newton iterations of the fast planar solver before it reports
@@ -35,6 +36,12 @@ pub const TRANSVERSALITY: f64 = 1e-9;
 /// Contract checked by [`crate::verify`]: slack allowed on the lower and upper
 /// bounds of `T`, relative to `T`.
 pub const TIME_BOUND_SLACK: f64 = 1e-12;
+
+/// Contract checked by [`crate::verify`]: near the 1-D switching surface the
+/// planar solver evaluates `J + sqrt 2` with cancellation, so the slack on
+/// the bounds of `T` grows by this many `eps / sqrt(|J + sqrt 2|)` (relative
+/// to `T`). At `|J + sqrt 2| = 1e-8` that is `1.8e-11`.
+pub const SWITCHING_SURFACE_FACTOR: f64 = 8.0;
 
 /// Contract checked by [`crate::verify`]: the total turn of the control
 /// direction must be below `pi` by at least this (radians). Zero admits the

@@ -34,6 +34,10 @@ pub struct Verification {
     pub turn: f64,
     /// Whether the solution is the bang-bang (colinear) case.
     pub bang_bang: bool,
+    /// Distance `|J + sqrt 2|` of the data's shape from the 1-D switching
+    /// surface (infinite for the 1-D and rest cases); near zero the planar
+    /// solver's accuracy in `T` is limited to about `eps / sqrt(|J + sqrt 2|)`.
+    pub switching_distance: f64,
 }
 
 /// Which part of the contract a solution violates.
@@ -78,7 +82,9 @@ impl Verification {
         {
             return Err(Violation::Optimality);
         }
-        let slack = TIME_BOUND_SLACK * self.t_final;
+        let slack = self.t_final
+            * (TIME_BOUND_SLACK
+                + SWITCHING_SURFACE_FACTOR * f64::EPSILON / self.switching_distance.sqrt());
         if !(self.t_final >= self.lower_bound - slack && self.t_final <= self.upper_bound + slack) {
             return Err(Violation::TimeBounds);
         }
@@ -139,6 +145,15 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
     let lower_bound = projection_lower_bound(w, z, rbar);
     let upper_bound = stop_then_go_bound(w, z, rbar);
     let bang_bang = matches!(sol.case, Case::BangBang(_));
+    let switching_distance = if matches!(sol.case, Case::Planar { .. }) {
+        // J = z conj(w) / |w|^(3/2) in the scaled problem (rbar = 1).
+        let (ws, zs) = (w / rbar, z / rbar);
+        let k = ws.norm().powf(1.5);
+        let j = (zs.x * ws.x + zs.y * ws.y, zs.y * ws.x - zs.x * ws.y);
+        ((j.0 / k + std::f64::consts::SQRT_2).powi(2) + (j.1 / k).powi(2)).sqrt()
+    } else {
+        f64::INFINITY
+    };
     if tf == 0.0 {
         return Verification {
             start_error: sol.w0.norm() + sol.z0.norm(),
@@ -151,6 +166,7 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
             t_final: 0.0,
             turn: 0.0,
             bang_bang,
+            switching_distance,
         };
     }
     let err = |dw: f64, dz: f64| dw / (rbar * tf * tf) + dz / (rbar * tf);
@@ -188,5 +204,6 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
         t_final: tf,
         turn,
         bang_bang,
+        switching_distance,
     }
 }

@@ -195,7 +195,7 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, max_iterations: usize) -> C
                 shape.xi, shape.eta, rn, sx, se, det, ev.g
             );
         }
-        if rn < tolerances::NEWTON_FINAL_STEP {
+        if rn < tolerances::NEWTON_FINAL_STEP && gd_norm > 1e-3 && sx.abs().max(se.abs()) < 1e-4 {
             // Newton's error after this step is of the order rn^2: apply it
             // and correct P, A and B to first order instead of re-evaluating.
             let dp = ev.dp[0] * sx + ev.dp[1] * se;
@@ -280,7 +280,24 @@ fn noise(ev: &Eval, gd_norm: f64) -> f64 {
 /// Solves the shape equations with the tabulated start.
 pub(crate) fn solve_shape(g_d: C64) -> Converged {
     let start = table::start(g_d);
-    newton(g_d, start)
+    let c = newton(g_d, start);
+    if c.converged {
+        return c;
+    }
+    // Fallback: continuation in |G| from a shape farther from the switching
+    // surface (same direction about J = -sqrt 2), where the start is good.
+    let mut shape = table::start(g_d * 1e4);
+    let mut last = c;
+    for k in [3.0, 2.0, 1.0, 0.5, 0.0] {
+        let g = g_d * 10f64.powf(k);
+        last = newton(g, shape);
+        shape = last.shape;
+    }
+    if last.converged {
+        last
+    } else {
+        c
+    }
 }
 #[doc(hidden)]
 pub fn eval_pub(s: Shape) -> Complex<f64> {

@@ -20,7 +20,7 @@ use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 const RHO_MIN: f64 = -20.0;
-const RHO_MAX: f64 = 12.0;
+const RHO_MAX: f64 = 40.0;
 const RHO_STEP: f64 = 0.25;
 const N_RHO: usize = ((RHO_MAX - RHO_MIN) / RHO_STEP) as usize + 1;
 const N_THETA: usize = 65;
