@@ -138,7 +138,13 @@ pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Red
         }
         perp[i] = acc;
     }
-    let np = perp.norm();
+    // Scaled norm: the perpendicular part may be far below sqrt(MIN_POSITIVE).
+    let pmax = perp.amax();
+    let np = if pmax > 0.0 {
+        pmax * (perp / pmax).norm()
+    } else {
+        0.0
+    };
     let z1 = b1.dot(&zh) / sz;
     if np == 0.0 || nzh == 0.0 {
         return line(b1, nw, z1);

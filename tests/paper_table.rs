@@ -1,4 +1,5 @@
 //! Table I of Feng & Krogh reproduced by the paper's own method (continuation)
+#![allow(clippy::needless_range_loop)] // columns are indexed by their number in Table I
 //! and by the fast solver, with each misprint named.
 
 use nalgebra::Vector2;

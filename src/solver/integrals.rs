@@ -163,8 +163,8 @@ impl Line {
         let m1t = (0.5 * (xe * we - x0 - dd_delta) - x0 * we_m1) * inv_a2;
         Closed {
             moments: Moments {
-                m0: self.to_e_frame([m0n, m0t]),
-                m1: self.to_e_frame([m1n, m1t]),
+                m0: self.in_e_frame([m0n, m0t]),
+                m1: self.in_e_frame([m1n, m1t]),
             },
             xe,
             we,
@@ -198,7 +198,7 @@ impl Line {
     }
 
     #[inline]
-    fn to_e_frame(&self, v: V2) -> V2 {
+    fn in_e_frame(&self, v: V2) -> V2 {
         // n = (d, -X0), t = (X0, d) in the e frame.
         let (x0, d) = (self.x0, self.d);
         [v[0] * d + v[1] * x0, -v[0] * x0 + v[1] * d]

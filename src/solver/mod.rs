@@ -230,6 +230,10 @@ impl<const N: usize> Solution<N> {
     }
 }
 
+/// Largest `|w0| / rbar` and `|z0| / rbar` solved: beyond, squares and
+/// products of the data would leave the range of f64.
+pub const MAX_SCALED: f64 = 1e150;
+
 /// Validates the input of a solve.
 fn check<const N: usize>(
     w0: &SVector<f64, N>,
@@ -273,7 +277,7 @@ pub fn solve<const N: usize>(
     let w = [red.w[0] / rbar, 0.0];
     let z = [red.z[0] / rbar, red.z[1] / rbar];
     for (field, m) in [("w0", w[0].abs()), ("z0", z[0].hypot(z[1]))] {
-        if !m.is_finite() || m > 1e300 {
+        if !m.is_finite() || m > MAX_SCALED {
             return Err(InputError::OutOfRange {
                 field,
                 magnitude: m,
@@ -344,7 +348,14 @@ pub fn solve<const N: usize>(
             )
         }
     };
-    // Back to physical time: T scales with rbar as T(w/rbar, z/rbar; 1).
+    if !(t_final.is_finite() && p.iter().all(|x| x.is_finite())) {
+        let magnitude = w[0].abs().max(z[0].hypot(z[1]));
+        return Err(InputError::OutOfRange {
+            field: "w0",
+            magnitude,
+        }
+        .into());
+    }
     Ok(Solution {
         w0: *w0,
         z0: *z0,

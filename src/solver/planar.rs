@@ -188,13 +188,6 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, max_iterations: usize) -> C
         }
         let sx = -(c1.im * r.re - c1.re * r.im) / det;
         let se = -(-c0.im * r.re + c0.re * r.im) / det;
-        #[cfg(test)]
-        if std::env::var_os("TANGENT_TRACE").is_some() {
-            eprintln!(
-                "it {it} xi {:.6} eta {:.6} |R| {:.3e} step ({:.3e},{:.3e}) det {:.3e} g {:?}",
-                shape.xi, shape.eta, rn, sx, se, det, ev.g
-            );
-        }
         if rn < tolerances::NEWTON_FINAL_STEP && gd_norm > 1e-3 && sx.abs().max(se.abs()) < 1e-4 {
             // Newton's error after this step is of the order rn^2: apply it
             // and correct P, A and B to first order instead of re-evaluating.
@@ -298,8 +291,4 @@ pub(crate) fn solve_shape(g_d: C64) -> Converged {
     } else {
         c
     }
-}
-#[doc(hidden)]
-pub fn eval_pub(s: Shape) -> Complex<f64> {
-    eval(s).g
 }

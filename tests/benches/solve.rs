@@ -1,1 +1,75 @@
-fn main() {}
+//! Criterion benchmarks of the solver: seeded random 3-D moves (the
+//! `tangent bench` distribution) and each hard family of the test suite.
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use nalgebra::Vector3;
+use std::hint::black_box;
+use tangent::rng::SplitMix64;
+
+fn family(name: &str, n: usize) -> Vec<(Vector3<f64>, Vector3<f64>, f64)> {
+    let mut g = SplitMix64::new(42);
+    let u = |g: &mut SplitMix64| {
+        Vector3::new(
+            g.uniform(-1.0, 1.0),
+            g.uniform(-1.0, 1.0),
+            g.uniform(-1.0, 1.0),
+        )
+    };
+    (0..n)
+        .map(|_| {
+            let (a, b) = (u(&mut g), u(&mut g));
+            match name {
+                "near_colinear" => (a, a * g.uniform(-2.0, 2.0) + b * 1e-9, 1.0),
+                "extreme_ratio" => (a * 1e-6, b * 1e3, 1.0),
+                "colinear" => (a, a * g.uniform(-2.0, 2.0), 1.0),
+                _ => (a, b, 2.0),
+            }
+        })
+        .collect()
+}
+
+fn bench_solve(c: &mut Criterion) {
+    let _ = tangent::solve(
+        &Vector3::new(1.0, 0.0, 0.0),
+        &Vector3::new(0.0, 1.0, 0.0),
+        1.0,
+    ); // build the table
+    for name in ["uniform", "near_colinear", "extreme_ratio", "colinear"] {
+        let cases = family(name, 1000);
+        let mut k = 0;
+        c.bench_function(&format!("solve_3d/{name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) % cases.len();
+                let (w, z, r) = &cases[k];
+                black_box(tangent::solve(black_box(w), black_box(z), *r))
+            })
+        });
+    }
+    let cases = family("uniform", 1000);
+    c.bench_function("solve_3d/uniform_batch1000", |b| {
+        b.iter_batched(
+            || cases.clone(),
+            |cs| {
+                cs.iter()
+                    .map(|(w, z, r)| tangent::solve(w, z, *r).map(|s| s.t_final()).unwrap_or(0.0))
+                    .sum::<f64>()
+            },
+            BatchSize::SmallInput,
+        )
+    });
+    let s = tangent::solve(
+        &Vector3::new(1.0, 0.5, -0.2),
+        &Vector3::new(-0.3, 0.8, 0.4),
+        2.0,
+    )
+    .unwrap();
+    c.bench_function("trajectory/state_at", |b| {
+        b.iter(|| black_box(s.state(black_box(0.37))))
+    });
+    c.bench_function("verify", |b| {
+        b.iter(|| black_box(tangent::verify::verify(black_box(&s))))
+    });
+}
+
+criterion_group!(benches, bench_solve);
+criterion_main!(benches);

@@ -1,7 +1,7 @@
 //! Shared test helpers: the case families and an independent high-precision
 //! reference solver (double-double arithmetic, adaptive Gauss-Legendre
 //! quadrature, Newton on the raw state equations).
-#![allow(dead_code)]
+#![allow(dead_code, clippy::needless_range_loop)]
 
 use nalgebra::Vector3;
 use tangent::rng::SplitMix64;

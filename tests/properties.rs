@@ -1,0 +1,178 @@
+//! Invariances of the minimum time (proptest) and bad input without panics.
+
+use nalgebra::{Rotation3, Vector2, Vector3};
+use proptest::prelude::*;
+use tangent::{solve, solve_slice, verify, InputError, SolveError};
+
+fn v3() -> impl Strategy<Value = Vector3<f64>> {
+    (-2.0..2.0f64, -2.0..2.0f64, -2.0..2.0f64).prop_map(|(a, b, c)| Vector3::new(a, b, c))
+}
+
+fn t(w: &Vector3<f64>, z: &Vector3<f64>, rbar: f64) -> f64 {
+    solve(w, z, rbar).unwrap().t_final()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-10 * a.abs().max(b.abs()).max(1e-300)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn rotation_and_reflection_invariance(w in v3(), z in v3(), axis in v3(), angle in -3.0..3.0f64, rbar in 0.1..5.0f64) {
+        prop_assume!(axis.norm() > 1e-3);
+        let r = Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+        prop_assert!(close(t(&w, &z, rbar), t(&(r * w), &(r * z), rbar)));
+        let m = Vector3::new(-1.0, 1.0, 1.0);
+        prop_assert!(close(t(&w, &z, rbar), t(&w.component_mul(&m), &z.component_mul(&m), rbar)));
+    }
+
+    #[test]
+    fn time_scaling(w in v3(), z in v3(), k in 0.01..100.0f64) {
+        // (k^2 w0, k z0) -> k T
+        prop_assert!(close(k * t(&w, &z, 1.0), t(&(w * (k * k)), &(z * k), 1.0)));
+    }
+
+    #[test]
+    fn rbar_scaling(w in v3(), z in v3(), rbar in 0.01..100.0f64) {
+        // T(w, z; rbar) = T(w / rbar, z / rbar; 1)
+        prop_assert!(close(t(&w, &z, rbar), t(&(w / rbar), &(z / rbar), 1.0)));
+    }
+
+    #[test]
+    fn planar_problem_embedded_in_any_plane(w in (-2.0..2.0f64, -2.0..2.0f64), z in (-2.0..2.0f64, -2.0..2.0f64), axis in v3(), angle in -3.0..3.0f64) {
+        prop_assume!(axis.norm() > 1e-3);
+        let t2 = solve(&Vector2::new(w.0, w.1), &Vector2::new(z.0, z.1), 1.0).unwrap().t_final();
+        let r = Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+        let t3 = t(&(r * Vector3::new(w.0, w.1, 0.0)), &(r * Vector3::new(z.0, z.1, 0.0)), 1.0);
+        prop_assert!(close(t2, t3));
+    }
+
+    #[test]
+    fn continuous_in_the_data(w in v3(), z in v3(), dw in v3(), dz in v3()) {
+        // A perturbation of 1e-9 moves T by at most a few times sqrt(1e-9)
+        // (T is Hoelder-1/2 at the switching surface, Lipschitz elsewhere).
+        let (a, b) = (t(&w, &z, 1.0), t(&(w + dw * 1e-9), &(z + dz * 1e-9), 1.0));
+        prop_assert!((a - b).abs() <= 1e-3 * (1.0 + a), "{a} vs {b}");
+    }
+
+    #[test]
+    fn arbitrary_f64_input_never_panics(w in prop::array::uniform3(any::<f64>()), z in prop::array::uniform3(any::<f64>()), rbar in any::<f64>()) {
+        let _ = solve_slice(&w, &z, rbar);
+        let _ = solve_slice(&w[..2], &z[..2], rbar);
+        let _ = solve_slice(&w[..1], &z[..1], rbar);
+    }
+
+    #[test]
+    fn extreme_but_finite_input_is_solved_or_rejected(e1 in -300i32..300, e2 in -300i32..300, er in -300i32..300, w in v3(), z in v3()) {
+        let (w, z, rbar) = (w * 10f64.powi(e1), z * 10f64.powi(e2), 10f64.powi(er));
+        if let Ok(s) = solve(&w, &z, rbar) {
+            prop_assert!(s.t_final().is_finite() && s.t_final() >= 0.0);
+        }
+    }
+}
+
+#[test]
+fn bad_input_gives_typed_errors() {
+    let w = Vector3::new(1.0, 2.0, 3.0);
+    assert!(matches!(
+        solve(&Vector3::new(f64::NAN, 0.0, 0.0), &w, 1.0),
+        Err(SolveError::Input(InputError::NonFinite {
+            field: "w0",
+            index: 0,
+            ..
+        }))
+    ));
+    assert!(matches!(
+        solve(&w, &Vector3::new(0.0, f64::INFINITY, 0.0), 1.0),
+        Err(SolveError::Input(InputError::NonFinite {
+            field: "z0",
+            index: 1,
+            ..
+        }))
+    ));
+    for rbar in [0.0, -1.0, f64::NAN, f64::INFINITY, -0.0] {
+        assert!(
+            matches!(
+                solve(&w, &w, rbar),
+                Err(SolveError::Input(InputError::InvalidBound(_)))
+            ),
+            "{rbar}"
+        );
+    }
+    assert!(matches!(
+        solve_slice(&[1.0, 2.0], &[1.0], 1.0),
+        Err(SolveError::Input(InputError::DimensionMismatch {
+            w0: 2,
+            z0: 1
+        }))
+    ));
+    assert!(matches!(
+        solve_slice(&[], &[], 1.0),
+        Err(SolveError::Input(InputError::UnsupportedDimension(0)))
+    ));
+    assert!(matches!(
+        solve_slice(&[1.0; 4], &[1.0; 4], 1.0),
+        Err(SolveError::Input(InputError::UnsupportedDimension(4)))
+    ));
+    assert!(matches!(
+        solve(&(w * 1e300), &w, 1e-300),
+        Err(SolveError::Input(InputError::OutOfRange {
+            field: "w0",
+            ..
+        }))
+    ));
+}
+
+#[test]
+fn rest_and_one_dimensional_cases() {
+    let s = solve(&Vector3::zeros(), &Vector3::zeros(), 1.0).unwrap();
+    assert_eq!(s.t_final(), 0.0);
+    // 1-D along x: x = 1, v = 0, rbar = 1: T = 2.
+    let s = solve_slice(&[1.0], &[0.0], 1.0).unwrap();
+    assert!((s.t_final() - 2.0).abs() < 1e-15);
+    // w0 = 0 with velocity: go out and come back, T = (1 + sqrt 2) v / rbar.
+    let s = solve(&Vector3::zeros(), &Vector3::new(0.0, 2.0, 0.0), 1.0).unwrap();
+    assert!((s.t_final() - 2.0 * (1.0 + 2f64.sqrt())).abs() < 1e-13);
+    assert!(verify::verify(&s).check().is_ok());
+}
+
+#[test]
+fn control_and_state_agree_with_the_papers_tau() {
+    // Solve in the frame of eq. (8) (corrected) and map back with Lambda = tau'.
+    let w0 = Vector3::new(0.3, -0.8, 0.5);
+    let z0 = Vector3::new(0.6, 0.2, -0.4);
+    let s3 = solve(&w0, &z0, 1.5).unwrap();
+    let tau = tangent::plane::paper_tau(&w0, &z0).unwrap();
+    let s2 = solve(&(tau * w0), &(tau * z0), 1.5).unwrap();
+    assert!((s3.t_final() - s2.t_final()).abs() < 1e-13);
+    for k in 0..=10 {
+        let t = s3.t_final() * k as f64 / 10.0;
+        let (a3, a2) = (s3.state(t), s2.state(t));
+        assert!((a3.acceleration - tau.transpose() * a2.acceleration).norm() < 1e-12);
+        assert!((a3.position - tau.transpose() * a2.position).norm() < 1e-12);
+    }
+}
+
+#[test]
+fn forward_simulation_reaches_the_goal() {
+    // Independent of the closed forms: integrate the law forward with RK4.
+    let w0 = Vector3::new(1.0, 0.5, -0.2);
+    let z0 = Vector3::new(-0.3, 0.8, 0.4);
+    let s = solve(&w0, &z0, 2.0).unwrap();
+    let n = 200_000;
+    let h = s.t_final() / n as f64;
+    let (mut x, mut v) = (w0, z0);
+    for k in 0..n {
+        let t = k as f64 * h;
+        let (a0, am, a1) = (
+            s.acceleration(t),
+            s.acceleration(t + 0.5 * h),
+            s.acceleration(t + h),
+        );
+        x += h * v + h * h / 6.0 * (a0 + 2.0 * am);
+        v += h / 6.0 * (a0 + 4.0 * am + a1);
+    }
+    assert!(x.norm() < 1e-9 && v.norm() < 1e-9, "{x:?} {v:?}");
+}
