@@ -16,6 +16,17 @@ pub const SHAPE_RESIDUAL: f64 = 4.0 * f64::EPSILON;
 /// 1e-3`), where the second-order term is large.
 pub const NEWTON_FINAL_STEP: f64 = 1e-9;
 
+/// Data whose shape is this close to the switching surface
+/// (`|J + sqrt 2|`, dimensionless) get a refinement on the state equations,
+/// which carry no cancellation.
+pub const STATE_REFINEMENT_BELOW: f64 = 1e-3;
+
+/// A refinement on the state equations is accepted (and makes the solve
+/// converged) when the state residual, relative to `max(|w|, |z|)` of the
+/// scaled data, is below this (a margin below [`STATE_RESIDUAL`], the
+/// verification contract).
+pub const STATE_REFINED: f64 = 4e-12;
+
 /// Most Newton iterations of the fast planar solver before it reports
 /// `SolveStatus::NotConverged`.
 pub const MAX_NEWTON_ITERATIONS: usize = 60;
@@ -37,11 +48,13 @@ pub const TRANSVERSALITY: f64 = 1e-9;
 /// bounds of `T`, relative to `T`.
 pub const TIME_BOUND_SLACK: f64 = 1e-12;
 
-/// Contract checked by [`crate::verify`]: near the 1-D switching surface the
-/// planar solver evaluates `J + sqrt 2` with cancellation, so the slack on
-/// the bounds of `T` grows by this many `eps / sqrt(|J + sqrt 2|)` (relative
-/// to `T`). At `|J + sqrt 2| = 1e-8` that is `1.8e-11`.
-pub const SWITCHING_SURFACE_FACTOR: f64 = 8.0;
+/// Contract checked by [`crate::verify`]: a solution is exact for data
+/// perturbed by its backward error `e` (the `start_error`); near the 1-D
+/// switching surface `T` is only Hoelder-1/2 in the data, so it may then
+/// differ from the exact `T` by `e` times the relative condition number
+/// ([`crate::verify::Verification::conditioning`]). The slack on the bounds
+/// of `T` grows by this many times `(e + eps) * conditioning`.
+pub const CONDITIONING_FACTOR: f64 = 4.0;
 
 /// Contract checked by [`crate::verify`]: the total turn of the control
 /// direction must be below `pi` by at least this (radians). Zero admits the

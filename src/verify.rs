@@ -35,9 +35,12 @@ pub struct Verification {
     /// Whether the solution is the bang-bang (colinear) case.
     pub bang_bang: bool,
     /// Distance `|J + sqrt 2|` of the data's shape from the 1-D switching
-    /// surface (infinite for the 1-D and rest cases); near zero the planar
-    /// solver's accuracy in `T` is limited to about `eps / sqrt(|J + sqrt 2|)`.
+    /// surface (infinite for the 1-D and rest cases).
     pub switching_distance: f64,
+    /// Relative condition number of the lower bound (and of `T` where the
+    /// bound is nearly attained): a relative change `e` of the data moves
+    /// them by about `e * conditioning`. Large only at the switching surface.
+    pub conditioning: f64,
 }
 
 /// Which part of the contract a solution violates.
@@ -77,14 +80,15 @@ impl Verification {
         if !(self.control_norm_error <= CONTROL_NORM) {
             return Err(Violation::ControlNorm);
         }
-        if !(self.hamiltonian.abs() <= TRANSVERSALITY
-            && self.transversality.abs() <= TRANSVERSALITY)
-        {
+        // The solution is exact for data perturbed by its backward error
+        // (start_error); near the switching surface that moves T, the bound
+        // and the costate (which is not unique on the surface itself).
+        let forward = CONDITIONING_FACTOR * (self.start_error + f64::EPSILON) * self.conditioning;
+        let optimality = TRANSVERSALITY + forward;
+        if !(self.hamiltonian.abs() <= optimality && self.transversality.abs() <= optimality) {
             return Err(Violation::Optimality);
         }
-        let slack = self.t_final
-            * (TIME_BOUND_SLACK
-                + SWITCHING_SURFACE_FACTOR * f64::EPSILON / self.switching_distance.sqrt());
+        let slack = self.t_final * (TIME_BOUND_SLACK + forward);
         if !(self.t_final >= self.lower_bound - slack && self.t_final <= self.upper_bound + slack) {
             return Err(Violation::TimeBounds);
         }
@@ -101,9 +105,21 @@ impl Verification {
 /// A coarse scan and a golden-section refinement; any value found is a valid
 /// lower bound.
 pub fn projection_lower_bound(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> f64 {
-    let t1 = |phi: f64| {
+    projection_bound(w, z, rbar).0
+}
+
+/// The projection bound and the relative condition number of the 1-D time
+/// at the best direction, `(|x| + v^2) / (S T1)` (scaled problem): how much a
+/// relative perturbation of the data moves that bound, and with it `T` where
+/// the bound is nearly attained (at the switching surface, `S -> 0`).
+fn projection_bound(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> (f64, f64) {
+    let project = |phi: f64| {
         let d = Vector2::new(phi.cos(), phi.sin());
-        one_d::solve(d.dot(&w) / rbar, d.dot(&z) / rbar).t_final
+        (d.dot(&w) / rbar, d.dot(&z) / rbar)
+    };
+    let t1 = |phi: f64| {
+        let (x, v) = project(phi);
+        one_d::solve(x, v).t_final
     };
     let n = 256;
     let (mut best, mut arg) = (0.0, 0.0);
@@ -126,7 +142,25 @@ pub fn projection_lower_bound(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> f6
             a = c;
         }
     }
-    best.max(t1(0.5 * (a + b)))
+    let mid = 0.5 * (a + b);
+    let (phi, bound) = if t1(mid) > best {
+        (mid, t1(mid))
+    } else {
+        (arg, best)
+    };
+    let (x, v) = project(phi);
+    let b1 = one_d::solve(x, v);
+    let s = if b1.s1 < b1.t_final {
+        b1.s1
+    } else {
+        f64::INFINITY
+    };
+    let cond = if bound > 0.0 {
+        (x.abs() + v * v) / (s * bound)
+    } else {
+        0.0
+    };
+    (bound, cond)
 }
 
 /// Stop-then-go time: brake to rest, then a rest-to-rest 1-D move.
@@ -142,7 +176,7 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
     let (tf, rbar) = (law.t_final, law.rbar);
     let w = sol.plane.project(&sol.w0);
     let z = sol.plane.project(&sol.z0);
-    let lower_bound = projection_lower_bound(w, z, rbar);
+    let (lower_bound, conditioning) = projection_bound(w, z, rbar);
     let upper_bound = stop_then_go_bound(w, z, rbar);
     let bang_bang = matches!(sol.case, Case::BangBang(_));
     let switching_distance = if matches!(sol.case, Case::Planar { .. }) {
@@ -167,6 +201,7 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
             turn: 0.0,
             bang_bang,
             switching_distance,
+            conditioning,
         };
     }
     let err = |dw: f64, dz: f64| dw / (rbar * tf * tf) + dz / (rbar * tf);
@@ -205,5 +240,6 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
         turn,
         bang_bang,
         switching_distance,
+        conditioning,
     }
 }

@@ -34,56 +34,11 @@ fn run_family(name: &str, n: usize, seed: u64) {
     );
 }
 
-/// The families the solver handles on 100% of cases.
-const PASSING: [&str; 5] = [
-    "uniform",
-    "near_colinear",
-    "extreme_ratio",
-    "magnitudes",
-    "colinear",
-];
-
 #[test]
 fn every_family_verifies() {
     for (i, name) in FAMILIES.iter().enumerate() {
-        if PASSING.contains(name) {
-            run_family(name, N, 1000 + i as u64);
-        }
+        run_family(name, N, 1000 + i as u64);
     }
-}
-
-/// Known open problem: states near the 1-D switching surface (moving towards
-/// the goal at about the braking speed, off by 1e-8..1e-2) where Newton from
-/// the tabulated start stalls on a fraction of the cases (a typed
-/// `NotConverged` error, never a panic or a wrong answer). This test records
-/// the failure rate; the full family is the ignored test below.
-#[test]
-fn switching_surface_family_fails_only_with_typed_errors() {
-    let cases = family("switching_surface", 20_000, 1002);
-    let mut failures = 0;
-    for (w0, z0, rbar) in &cases {
-        match solve(w0, z0, *rbar) {
-            Ok(s) => {
-                let v = verify::verify(&s);
-                if let Err(why) = v.check() {
-                    panic!("a returned solution must verify: {why}: {v:?}");
-                }
-            }
-            Err(tangent::SolveError::NotConverged { .. }) => failures += 1,
-            Err(e) => panic!("unexpected error {e}"),
-        }
-    }
-    eprintln!(
-        "switching_surface: {failures} of {} cases not converged",
-        cases.len()
-    );
-    assert!(failures * 10 < cases.len(), "{failures} failures");
-}
-
-#[test]
-#[ignore = "known open problem: convergence near the switching surface"]
-fn switching_surface_family_verifies() {
-    run_family("switching_surface", N, 1002);
 }
 
 #[test]
@@ -95,7 +50,7 @@ fn every_family_verifies_ten_million() {
 }
 
 /// Relative error of T against the reference, for the planar cases of a family.
-fn reference_errors(name: &str, seed: u64) -> Vec<(f64, f64)> {
+fn reference_errors(name: &str, seed: u64) -> Vec<(f64, f64, f64)> {
     let mut out = Vec::new();
     for (w0, z0, rbar) in family(name, 4 * N_REFERENCE, seed) {
         // Non-converged switching-surface cases are counted by their own test.
@@ -115,7 +70,12 @@ fn reference_errors(name: &str, seed: u64) -> Vec<(f64, f64)> {
         );
         // Distance of the data from the switching surface, |J + sqrt 2|.
         let g = (z[0] / w[0].sqrt() + std::f64::consts::SQRT_2).hypot(z[1] / w[0].sqrt());
-        out.push(((s.t_final() - t_ref).abs() / t_ref, g));
+        let v = verify::verify(&s);
+        out.push((
+            (s.t_final() - t_ref).abs() / t_ref,
+            g,
+            (v.start_error + f64::EPSILON) * v.conditioning,
+        ));
         if out.len() == N_REFERENCE {
             break;
         }
@@ -135,11 +95,11 @@ fn minimum_time_matches_the_high_precision_reference() {
             "{name}: worst relative T error {worst:.2e} over {} cases",
             errs.len()
         );
-        for (e, g) in &errs {
-            // Near the switching surface T is only Hoelder-1/2 in the data on
-            // the overshoot side, so the rounding of the data themselves
-            // (relative eps) moves T by about eps / sqrt(|J + sqrt 2|).
-            let allowed = 1e-12f64.max(8.0 * f64::EPSILON / g.sqrt());
+        for (e, g, forward) in &errs {
+            // Near the switching surface T is only Hoelder-1/2 in the data:
+            // the solution is exact for data perturbed by its backward error,
+            // which moves T by that times the condition number.
+            let allowed = 1e-12 + tangent::tolerances::CONDITIONING_FACTOR * forward;
             assert!(
                 *e <= allowed,
                 "{name}: relative T error {e:e} > {allowed:e} at |J + sqrt 2| = {g:e}"

@@ -17,6 +17,7 @@ pub(crate) mod table;
 
 use crate::error::{InputError, SolveError};
 use crate::plane::{reduce, Plane, Span};
+use crate::tolerances;
 use integrals::Line;
 use nalgebra::{Complex, SVector, Vector2};
 
@@ -312,7 +313,31 @@ pub fn solve<const N: usize>(
         }
         Span::Plane => {
             let g = planar::g_data(w[0], z);
-            let c = planar::solve_shape(g);
+            let mut c = planar::solve_shape(g);
+            let zc = Complex::new(z[0], z[1]);
+            let wc = Complex::new(w[0], 0.0);
+            // Read T and the rotation from the better conditioned of the two moments.
+            let nrm = |c: Complex<f64>| c.norm_sqr().sqrt();
+            let read = |a: Complex<f64>, b: Complex<f64>| {
+                if nrm(a) >= nrm(b) {
+                    let r = -zc * a.conj();
+                    (nrm(zc) / nrm(a), r / nrm(r))
+                } else {
+                    let r = wc * b.conj();
+                    ((nrm(wc) / nrm(b)).sqrt(), r / nrm(r))
+                }
+            };
+            let (mut t_final, mut rot) =
+                read(Complex::new(c.a[0], c.a[1]), Complex::new(c.b[0], c.b[1]));
+            if nrm(g) < tolerances::STATE_REFINEMENT_BELOW && t_final.is_finite() {
+                // More iterations when the shape equations did not converge.
+                let iterations = if c.converged { 4 } else { 40 };
+                let (v, p, a, b, r) = planar::refine_on_state(w, z, rot * t_final, c.p, iterations);
+                if r <= tolerances::STATE_REFINED {
+                    (c.p, c.a, c.b, c.converged) = (p, a, b, true);
+                    (t_final, rot) = (nrm(v), v / nrm(v));
+                }
+            }
             if !c.converged {
                 return Err(SolveError::NotConverged {
                     w,
@@ -321,18 +346,6 @@ pub fn solve<const N: usize>(
                 });
             }
             let pn = c.p;
-            let (a, b) = (Complex::new(c.a[0], c.a[1]), Complex::new(c.b[0], c.b[1]));
-            let zc = Complex::new(z[0], z[1]);
-            let wc = Complex::new(w[0], 0.0);
-            // Read T and the rotation from the better conditioned of the two moments.
-            let nrm = |c: Complex<f64>| c.norm_sqr().sqrt();
-            let (t_final, rot) = if nrm(a) >= nrm(b) {
-                let r = -zc * a.conj();
-                (nrm(zc) / nrm(a), r / nrm(r))
-            } else {
-                let r = wc * b.conj();
-                ((nrm(wc) / nrm(b)).sqrt(), r / nrm(r))
-            };
             let e = Vector2::new(rot.re, rot.im);
             let pc = rot * Complex::new(pn[0], pn[1]) / t_final;
             (

@@ -272,23 +272,185 @@ fn noise(ev: &Eval, gd_norm: f64) -> f64 {
 
 /// Solves the shape equations with the tabulated start.
 pub(crate) fn solve_shape(g_d: C64) -> Converged {
-    let start = table::start(g_d);
+    let mut start = table::start(g_d);
+    if let Some(edge) = table::edge_start(g_d) {
+        // Near the switching surface both charts offer a start: take the one
+        // with the smaller residual.
+        let miss = |s: Shape| (eval(s).g / g_d - 1.0).norm_sqr();
+        if miss(edge) < miss(start) {
+            start = edge;
+        }
+    }
     let c = newton(g_d, start);
     if c.converged {
         return c;
     }
     // Fallback: continuation in |G| from a shape farther from the switching
     // surface (same direction about J = -sqrt 2), where the start is good.
-    let mut shape = table::start(g_d * 1e4);
+    let lift = (0.05 / g_d.norm()).clamp(1e4, 1e12).log10();
+    let mut shape = table::start(g_d * 10f64.powf(lift));
     let mut last = c;
-    for k in [3.0, 2.0, 1.0, 0.5, 0.0] {
-        let g = g_d * 10f64.powf(k);
+    let steps = (lift * 4.0).ceil() as usize;
+    for k in (0..=steps).rev() {
+        let g = g_d * 10f64.powf(lift * k as f64 / steps.max(1) as f64);
         last = newton(g, shape);
         shape = last.shape;
     }
     if last.converged {
-        last
-    } else {
-        c
+        return last;
     }
+    if g_d.norm() < tolerances::STATE_REFINEMENT_BELOW {
+        // Near the switching surface the direction of G about J = -sqrt 2 is
+        // pi/2 to first order whatever the position along the collapsed set;
+        // kappa = Re G / |G|^2 resolves that position. Newton in these
+        // coordinates gets close enough for the refinement on the state.
+        let k = newton_kappa(g_d, c.shape);
+        if k.residual < c.residual {
+            return k;
+        }
+    }
+    c
+}
+
+/// Newton on `(ln|G| - ln|G_d|, kappa - kappa_d)`, `kappa = Re G / |G|^2`,
+/// for data near the switching surface. Its result is not converged in the
+/// shape sense (`kappa` carries the rounding of `Re G ~ |G|^2`); the caller
+/// refines on the state equations.
+fn newton_kappa(g_d: C64, start: Shape) -> Converged {
+    let kd = g_d.re / g_d.norm_sqr();
+    let ln_gd = 0.5 * g_d.norm_sqr().ln();
+    let ks = 1.0 + kd.abs();
+    let res = |g: C64| {
+        [
+            0.5 * g.norm_sqr().ln() - ln_gd,
+            (g.re / g.norm_sqr() - kd) / ks,
+        ]
+    };
+    let nrm = |r: [f64; 2]| r[0].hypot(r[1]);
+    let mut shape = start;
+    let mut ev = eval(shape);
+    let mut r = res(ev.g);
+    let mut it = 0;
+    while it < tolerances::MAX_NEWTON_ITERATIONS && nrm(r) > 1e-13 {
+        it += 1;
+        let g = ev.g;
+        let n2 = g.norm_sqr();
+        let mut jac = [[0.0; 2]; 2];
+        for (col, dg) in ev.dg.iter().enumerate() {
+            jac[0][col] = (*dg / g).re;
+            jac[1][col] = ((dg.re * n2 - g.re * 2.0 * (g.conj() * *dg).re) / (n2 * n2)) / ks;
+        }
+        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        if !(det.is_finite() && det != 0.0) {
+            break;
+        }
+        let sx = -(jac[1][1] * r[0] - jac[0][1] * r[1]) / det;
+        let se = -(-jac[1][0] * r[0] + jac[0][0] * r[1]) / det;
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..30 {
+            let trial = Shape {
+                xi: shape.xi + lambda * sx,
+                eta: shape.eta + lambda * se,
+            };
+            let ev_t = eval(trial);
+            let r_t = res(ev_t.g);
+            if nrm(r_t) < nrm(r) {
+                (shape, ev, r, accepted) = (trial, ev_t, r_t, true);
+                break;
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    // Report the residual in the usual (log) measure.
+    let q = ev.g / g_d;
+    Converged {
+        shape,
+        p: ev.p,
+        a: ev.moments.a,
+        b: ev.moments.b,
+        residual: (C64::new(0.5 * q.norm_sqr().ln(), q.im.atan2(q.re))).norm(),
+        iterations: it,
+        converged: false,
+    }
+}
+
+/// Refinement on the state equations themselves, for data near the
+/// switching surface, where the shape residual is limited by the cancellation
+/// in `J + sqrt 2`. Unknowns `v = T R` (complex) and `P`; equations
+/// `z + v A(P) = 0`, `w - |v| v B(P) = 0` (scaled problem), whose residuals
+/// carry no cancellation. The Jacobian is nearly singular along the collapsed
+/// set (moving `P` along it hardly changes the motion), so the steps are
+/// minimum-norm (truncated SVD): they fix `T` and leave the undetermined
+/// direction alone.
+pub(crate) fn refine_on_state(
+    w: V2,
+    z: V2,
+    v: C64,
+    p: V2,
+    max_iterations: usize,
+) -> (C64, V2, V2, V2, f64) {
+    use nalgebra::{Matrix4, Vector4};
+    let (wc, zc) = (C64::new(w[0], w[1]), C64::new(z[0], z[1]));
+    let scale = zc.norm().max(wc.norm());
+    let residual = |v: C64, m: &FullMoments| -> Vector4<f64> {
+        let f1 = zc + v * cx(m.a);
+        let f2 = wc - v * v.norm() * cx(m.b);
+        Vector4::new(f1.re, f1.im, f2.re, f2.im) / scale
+    };
+    let (mut v, mut p) = (v, p);
+    let mut m = Line::new(p).full();
+    let mut r = residual(v, &m);
+    for _ in 0..max_iterations {
+        let rn = r.norm();
+        if rn < 2.0 * f64::EPSILON {
+            break;
+        }
+        let (a, b) = (cx(m.a), cx(m.b));
+        let nv = v.norm();
+        let mut jac = Matrix4::<f64>::zeros();
+        // d f1 / d v = A (complex product), d f1 / dP_j = v dA_j.
+        // d f2 / d v = -(|v| dv + v (v . dv) / |v|) B, d f2 / dP_j = -|v| v dB_j.
+        for (col, dv) in [C64::new(1.0, 0.0), C64::new(0.0, 1.0)]
+            .into_iter()
+            .enumerate()
+        {
+            let d1 = dv * a;
+            let dvv = dv * nv + v * ((v.re * dv.re + v.im * dv.im) / nv);
+            let d2 = -(dvv * b);
+            jac.set_column(col, &(Vector4::new(d1.re, d1.im, d2.re, d2.im) / scale));
+        }
+        for j in 0..2 {
+            let da = C64::new(m.da[0][j], m.da[1][j]);
+            let db = C64::new(m.db[0][j], m.db[1][j]);
+            let d1 = v * da;
+            let d2 = -(v * nv * db);
+            jac.set_column(2 + j, &(Vector4::new(d1.re, d1.im, d2.re, d2.im) / scale));
+        }
+        let svd = jac.svd(true, true);
+        let Ok(step) = svd.solve(&(-r), 1e-13 * svd.singular_values.max()) else {
+            break;
+        };
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..20 {
+            let v_t = v + C64::new(step[0], step[1]) * lambda;
+            let p_t = [p[0] + lambda * step[2], p[1] + lambda * step[3]];
+            let m_t = Line::new(p_t).full();
+            let r_t = residual(v_t, &m_t);
+            if r_t.norm() < rn {
+                (v, p, m, r) = (v_t, p_t, m_t, r_t);
+                accepted = true;
+                break;
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    (v, p, m.a, m.b, r.norm())
 }

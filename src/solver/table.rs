@@ -34,6 +34,82 @@ pub(crate) struct Table {
 
 static TABLE: OnceLock<Table> = OnceLock::new();
 
+/// Chart of the constant-control edge `y -> 2 pi` (small smooth rotation of
+/// the control), where the table's `theta` packs the whole edge into a
+/// window of width `O(|G|)` about `pi/2`. To first order in `2 pi - y`,
+/// `|G| = m(xi) (2 pi - y)` and `kappa = Re G / |G|^2 = kappa(xi)` does not
+/// depend on `y`; `kappa` decreases from `+inf` (`xi -> -inf`) to about 0.75.
+struct Edge {
+    kappa: Vec<f64>,
+    m: Vec<f64>,
+}
+
+const EDGE_XI_MIN: f64 = -16.0;
+const EDGE_XI_STEP: f64 = 0.0625;
+const EDGE_N: usize = 513;
+/// The edge is sampled where `|G|` is about this: small enough for the
+/// first-order chart, large enough that `Re G ~ |G|^2` is not rounding noise.
+const EDGE_G: f64 = 3e-5;
+
+static EDGE: OnceLock<Edge> = OnceLock::new();
+
+fn edge() -> &'static Edge {
+    EDGE.get_or_init(|| {
+        let at = |xi: f64, gap: f64| {
+            eval(Shape {
+                xi,
+                eta: ((std::f64::consts::TAU - gap) / gap).ln(),
+            })
+            .g
+        };
+        let (mut kappa, mut m) = (Vec::with_capacity(EDGE_N), Vec::with_capacity(EDGE_N));
+        for k in 0..EDGE_N {
+            let xi = EDGE_XI_MIN + k as f64 * EDGE_XI_STEP;
+            let m0 = at(xi, 1e-3).norm() / 1e-3;
+            let gap = (EDGE_G / m0).clamp(1e-9, 1e-2);
+            let g = at(xi, gap);
+            let kk = g.re / g.norm_sqr();
+            // Far out on the edge, rounding takes over and kappa stops decreasing: stop there.
+            if kappa.last().is_some_and(|&last| !(kk < last)) {
+                break;
+            }
+            kappa.push(kk);
+            m.push(g.norm() / gap);
+        }
+        Edge { kappa, m }
+    })
+}
+
+/// Newton start from the edge chart, for data near the switching surface
+/// whose `kappa` lies on the edge; `None` elsewhere.
+pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
+    let gn = g.norm();
+    if !(gn < 0.05) {
+        return None;
+    }
+    let kappa = g.re / (gn * gn);
+    let e = edge();
+    let last = e.kappa.len() - 1;
+    if !(kappa > e.kappa[last]) {
+        return None;
+    }
+    // kappa decreases along xi: binary search for the bracketing nodes.
+    let k = e.kappa.partition_point(|&v| v > kappa).clamp(1, last);
+    let t = ((e.kappa[k - 1] - kappa) / (e.kappa[k - 1] - e.kappa[k])).clamp(0.0, 1.0);
+    let xi = EDGE_XI_MIN + (k as f64 - 1.0 + t) * EDGE_XI_STEP;
+    let m = e.m[k - 1] + t * (e.m[k] - e.m[k - 1]);
+    let gap = gn / m; // 2 pi - y
+    if !(gap < 0.5) {
+        return None;
+    }
+    let eta = ((std::f64::consts::TAU - gap) / gap).ln();
+    Some(if g.im >= 0.0 {
+        Shape { xi, eta }
+    } else {
+        Shape { xi, eta: -eta }
+    })
+}
+
 /// The shared table, built on first use.
 pub(crate) fn get() -> &'static Table {
     TABLE.get_or_init(Table::build)

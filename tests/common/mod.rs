@@ -67,16 +67,15 @@ pub fn family(name: &str, n: usize, seed: u64) -> Vec<Case3> {
                 (w, (d * angle.cos() + p * angle.sin()) * speed, 1.0)
             }
             // Moving towards the goal at about the braking speed |z|^2 = 2 rbar |w|,
-            // off by a relative 1e-8..1e-2 along and 1e-8..1e-2 across (closer, see the
-            // known limitation in README: convergence is not guaranteed there).
+            // off by a relative 1e-12..1e-2 along and 1e-12..1e-2 across.
             "switching_surface" => {
                 let d = unit(&mut g);
                 let p = perpendicular(&mut g, &d);
                 let rbar = 1.5;
                 let l = g.uniform(0.1, 2.0);
-                let along = log_uniform(&mut g, 1e-8, 1e-2)
+                let along = log_uniform(&mut g, 1e-12, 1e-2)
                     * if g.uniform(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 };
-                let across = log_uniform(&mut g, 1e-8, 1e-2);
+                let across = log_uniform(&mut g, 1e-12, 1e-2);
                 let speed = (2.0 * rbar * l).sqrt() * (1.0 + along);
                 (d * l, -d * speed + p * (speed * across), rbar)
             }
