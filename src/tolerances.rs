@@ -13,7 +13,8 @@ pub const SHAPE_RESIDUAL: f64 = 4.0 * f64::EPSILON;
 /// error is of the order of the residual squared (below `1e-18` here), so it
 /// is applied with a first-order correction of `P`, `A` and `B` instead of a
 /// new evaluation. Not used near the switching surface (`|J + sqrt 2| <
-/// 1e-3`), where the second-order term is large.
+/// 1e-3`) or near bang-bang (`|p2| < 1e-3 |P|`), where the second-order
+/// term is large.
 pub const NEWTON_FINAL_STEP: f64 = 1e-9;
 
 /// Data whose shape is this close to the switching surface

@@ -22,6 +22,10 @@ pub struct Verification {
     pub control_norm_error: f64,
     /// Hamiltonian at `t = 0`, `1 + g.z0 + h(0).r(0)` (zero when optimal).
     pub hamiltonian: f64,
+    /// Size of the terms of `H(0)`, `1 + |g| |z0| + rbar |h(0)|`: the
+    /// Hamiltonian is a difference of terms this large, so it is checked
+    /// relative to it.
+    pub hamiltonian_scale: f64,
     /// Paper eq. (17), `1 - rbar |h(T)|`.
     pub transversality: f64,
     /// Largest 1-D projection bound `max_d T1(d.w0, d.z0; rbar)` found (a lower bound on T).
@@ -85,7 +89,9 @@ impl Verification {
         // and the costate (which is not unique on the surface itself).
         let forward = CONDITIONING_FACTOR * (self.start_error + f64::EPSILON) * self.conditioning;
         let optimality = TRANSVERSALITY + forward;
-        if !(self.hamiltonian.abs() <= optimality && self.transversality.abs() <= optimality) {
+        if !(self.hamiltonian.abs() <= optimality * self.hamiltonian_scale
+            && self.transversality.abs() <= optimality)
+        {
             return Err(Violation::Optimality);
         }
         let slack = self.t_final * (TIME_BOUND_SLACK + forward);
@@ -194,6 +200,7 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
             end_error: 0.0,
             control_norm_error: 0.0,
             hamiltonian: 0.0,
+            hamiltonian_scale: 1.0,
             transversality: 0.0,
             lower_bound,
             upper_bound,
@@ -220,6 +227,7 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
     let h0 = Vector2::new(c[2], c[3]);
     let ht = h0 - g * tf;
     let hamiltonian = 1.0 + g.dot(&z) - rbar * h0.norm();
+    let hamiltonian_scale = 1.0 + g.norm() * z.norm() + rbar * h0.norm();
     let transversality = 1.0 - rbar * ht.norm();
     let u0 = law.e + law.p * tf;
     let turn = (law.e.perp(&u0)).atan2(law.e.dot(&u0)).abs();
@@ -233,6 +241,7 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
         end_error,
         control_norm_error,
         hamiltonian,
+        hamiltonian_scale,
         transversality,
         lower_bound,
         upper_bound,

@@ -152,11 +152,31 @@ pub(crate) fn g_data(wx: f64, z: V2) -> C64 {
 
 /// Solves the shape equations `J(P) = J_data` by damped Newton from `start`.
 pub(crate) fn newton(g_d: C64, start: Shape) -> Converged {
-    newton_limited(g_d, start, tolerances::MAX_NEWTON_ITERATIONS)
+    newton_limited(g_d, start, Limits::SOLVE)
+}
+
+/// How far [`newton_limited`] may go.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Limits {
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Step halvings per iteration.
+    pub backtracks: usize,
+    /// Stop once the residual is below this.
+    pub target: f64,
+}
+
+impl Limits {
+    /// A solve: full accuracy.
+    pub const SOLVE: Limits = Limits {
+        iterations: tolerances::MAX_NEWTON_ITERATIONS,
+        backtracks: 40,
+        target: tolerances::SHAPE_RESIDUAL,
+    };
 }
 
 /// [`newton`] with an explicit iteration limit.
-pub(crate) fn newton_limited(g_d: C64, start: Shape, max_iterations: usize) -> Converged {
+pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converged {
     let inv_gd = 1.0 / g_d;
     let gd_norm = g_d.norm_sqr().sqrt();
     // R = log(G / G_d), or G / G_d - 1 close to the root (same root, same
@@ -176,7 +196,7 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, max_iterations: usize) -> C
     let (mut r, mut linear) = residual_of(ev.g);
     let mut rn = norm(r);
     let mut it = 0;
-    while it < max_iterations && rn > tolerances::SHAPE_RESIDUAL {
+    while it < limits.iterations && rn > limits.target {
         it += 1;
         // dR = dG / G_d (linear form) or dG / G (logarithmic form).
         let scale = if linear { inv_gd } else { 1.0 / ev.g };
@@ -188,7 +208,14 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, max_iterations: usize) -> C
         }
         let sx = -(c1.im * r.re - c1.re * r.im) / det;
         let se = -(-c0.im * r.re + c0.re * r.im) / det;
-        if rn < tolerances::NEWTON_FINAL_STEP && gd_norm > 1e-3 && sx.abs().max(se.abs()) < 1e-4 {
+        // Near bang-bang (the costate line passing close to the origin) the
+        // moments curve sharply in P, so the first-order correction is not enough.
+        let regular = ev.p[1].abs() > 1e-3 * ev.p[0].hypot(ev.p[1]);
+        if rn < tolerances::NEWTON_FINAL_STEP
+            && regular
+            && gd_norm > 1e-3
+            && sx.abs().max(se.abs()) < 1e-4
+        {
             // Newton's error after this step is of the order rn^2: apply it
             // and correct P, A and B to first order instead of re-evaluating.
             let dp = ev.dp[0] * sx + ev.dp[1] * se;
@@ -214,7 +241,7 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, max_iterations: usize) -> C
         }
         let mut lambda = 1.0;
         let mut accepted = false;
-        for _ in 0..40 {
+        for _ in 0..limits.backtracks {
             let trial = Shape {
                 xi: shape.xi + lambda * sx,
                 eta: shape.eta + lambda * se,
@@ -250,7 +277,7 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, max_iterations: usize) -> C
         b: ev.moments.b,
         residual: rn,
         iterations: it,
-        converged: rn <= tolerances::SHAPE_RESIDUAL.max(tolerances::SHAPE_NOISE_FACTOR * floor),
+        converged: rn <= limits.target.max(tolerances::SHAPE_NOISE_FACTOR * floor),
     }
 }
 
@@ -268,6 +295,22 @@ fn noise(ev: &Eval, gd_norm: f64) -> f64 {
         .sqrt();
     let j = (ev.g - SQRT_2).norm_sqr().sqrt();
     f64::EPSILON * (SQRT_2 + j * (1.0 / a + 1.5 / b)) / gd_norm
+}
+
+/// One Newton step from `shape` (no line search), for building the table.
+pub(crate) fn newton_step(g_d: C64, shape: Shape) -> Option<Shape> {
+    let ev = eval(shape);
+    let c0 = ev.dg[0] / ev.g;
+    let c1 = ev.dg[1] / ev.g;
+    let q = ev.g / g_d;
+    let r = C64::new(0.5 * q.norm_sqr().ln(), q.im.atan2(q.re));
+    let det = c0.re * c1.im - c1.re * c0.im;
+    let sx = -(c1.im * r.re - c1.re * r.im) / det;
+    let se = -(-c0.im * r.re + c0.re * r.im) / det;
+    (sx.is_finite() && se.is_finite()).then_some(Shape {
+        xi: shape.xi + sx,
+        eta: shape.eta + se,
+    })
 }
 
 /// Solves the shape equations with the tabulated start.

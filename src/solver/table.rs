@@ -14,22 +14,40 @@
 
 #[cfg(test)]
 use super::planar::newton;
-use super::planar::{eval, newton_limited, Shape};
+use super::planar::{eval, newton_limited, newton_step, Limits, Shape};
 use nalgebra::Complex;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 const RHO_MIN: f64 = -20.0;
 const RHO_MAX: f64 = 12.0;
-const RHO_STEP: f64 = 0.25;
-const N_RHO: usize = ((RHO_MAX - RHO_MIN) / RHO_STEP) as usize + 1;
+/// Row spacing of the table that Newton starts from.
+const RHO_STEP: f64 = 0.03125;
+/// Row spacing of the coarse table solved node by node, from which the fine
+/// one is interpolated and corrected by one Newton step.
+const RHO_STEP_COARSE: f64 = 0.25;
+
+const fn rows(step: f64) -> usize {
+    ((RHO_MAX - RHO_MIN) / step) as usize + 1
+}
 const N_THETA: usize = 65;
 const THETA_STEP: f64 = PI / (N_THETA - 1) as f64;
+
+/// Newton limits for table nodes: a start needs no more than 1e-10.
+const BUILD: Limits = Limits {
+    iterations: 10,
+    backtracks: 8,
+    target: 1e-10,
+};
 
 /// The tabulated inverse map.
 pub(crate) struct Table {
     /// `node[i * N_THETA + j] = (xi, eta)` at `rho_i`, `theta_j`.
     node: Vec<[f64; 2]>,
+    /// Row spacing.
+    rho_step: f64,
+    /// Number of rows.
+    n_rho: usize,
 }
 
 static TABLE: OnceLock<Table> = OnceLock::new();
@@ -157,7 +175,7 @@ impl Table {
         let ft = (theta / THETA_STEP).clamp(0.0, (N_THETA - 1) as f64);
         let j = (ft as usize).min(N_THETA - 2);
         let tt = ft - j as f64;
-        let fr = (rho - RHO_MIN) / RHO_STEP;
+        let fr = (rho - RHO_MIN) / self.rho_step;
         if !(fr >= 0.0) {
             // Below the table: extrapolate linearly from its first two rows.
             let fr = if fr.is_finite() { fr } else { -1e6 };
@@ -168,18 +186,18 @@ impl Table {
                 eta: a[1] + fr * (b[1] - a[1]),
             };
         }
-        if fr >= (N_RHO - 1) as f64 {
-            let v = self.row_value(N_RHO - 1, j, tt);
+        if fr >= (self.n_rho - 1) as f64 {
+            let v = self.row_value(self.n_rho - 1, j, tt);
             return Shape {
                 xi: v[0],
                 eta: v[1],
             };
         }
-        let i = (fr as usize).min(N_RHO - 2);
+        let i = (fr as usize).min(self.n_rho - 2);
         let tr = fr - i as f64;
         let mut rows = [[0.0; 2]; 4];
         for (k, row) in rows.iter_mut().enumerate() {
-            let ii = (i as isize + k as isize - 1).clamp(0, N_RHO as isize - 1) as usize;
+            let ii = (i as isize + k as isize - 1).clamp(0, self.n_rho as isize - 1) as usize;
             *row = self.row_value(ii, j, tt);
         }
         Shape {
@@ -205,13 +223,38 @@ impl Table {
         ]
     }
 
-    fn target(i: usize, j: usize) -> Complex<f64> {
-        let rho = RHO_MIN + i as f64 * RHO_STEP;
+    fn target(rho_step: f64, i: usize, j: usize) -> Complex<f64> {
+        let rho = RHO_MIN + i as f64 * rho_step;
         Complex::from_polar(rho.exp(), j as f64 * THETA_STEP)
     }
 
+    /// The fine table: the coarse one interpolated at each node and corrected
+    /// by one Newton step (an error of the order of the coarse miss squared).
     fn build() -> Table {
-        let n = N_RHO * N_THETA;
+        let coarse = Table::build_coarse(RHO_STEP_COARSE);
+        let n_rho = rows(RHO_STEP);
+        let mut node = Vec::with_capacity(n_rho * N_THETA);
+        for i in 0..n_rho {
+            for j in 0..N_THETA {
+                let g = Table::target(RHO_STEP, i, j);
+                let rho = RHO_MIN + i as f64 * RHO_STEP;
+                let s = coarse.interpolate(rho, j as f64 * THETA_STEP);
+                let s = newton_step(g, s)
+                    .filter(|t| (t.xi - s.xi).abs().max((t.eta - s.eta).abs()) < 0.25)
+                    .unwrap_or(s);
+                node.push([s.xi, s.eta]);
+            }
+        }
+        Table {
+            node,
+            rho_step: RHO_STEP,
+            n_rho,
+        }
+    }
+
+    fn build_coarse(rho_step: f64) -> Table {
+        let n_rho = rows(rho_step);
+        let n = n_rho * N_THETA;
         // Seeds from the forward map over the half strip y in [pi, 2 pi).
         let mut seed: Vec<Option<([f64; 2], f64)>> = vec![None; n];
         let mut xi = -30.0;
@@ -222,10 +265,10 @@ impl Table {
                 let (rho, theta) = (g.norm().ln(), g.arg());
                 // Seeds whose G is lost in rounding (J + sqrt 2 cancels) say nothing.
                 if rho > RHO_MIN - 1.0 && rho.is_finite() && theta >= 0.0 {
-                    let fr = (rho - RHO_MIN) / RHO_STEP;
+                    let fr = (rho - RHO_MIN) / rho_step;
                     let ft = theta / THETA_STEP;
                     let (i, j) = (fr.round(), ft.round());
-                    if i >= 0.0 && (i as usize) < N_RHO && (j as usize) < N_THETA {
+                    if i >= 0.0 && (i as usize) < n_rho && (j as usize) < N_THETA {
                         let dist = (fr - i).hypot(ft - j);
                         let k = i as usize * N_THETA + j as usize;
                         if seed[k].is_none_or(|(_, dd)| dist < dd) {
@@ -240,12 +283,12 @@ impl Table {
         let mut node: Vec<Option<[f64; 2]>> = vec![None; n];
         let solve = |i: usize, j: usize, s: [f64; 2]| -> Option<[f64; 2]> {
             let c = newton_limited(
-                Table::target(i, j),
+                Table::target(rho_step, i, j),
                 Shape {
                     xi: s[0],
                     eta: s[1],
                 },
-                12,
+                BUILD,
             );
             c.converged.then_some([c.shape.xi, c.shape.eta])
         };
@@ -269,7 +312,7 @@ impl Table {
                 let (i, j) = (k / N_THETA, k % N_THETA);
                 let solved_neighbours = [
                     i.checked_sub(1).map(|i| i * N_THETA + j),
-                    (i + 1 < N_RHO).then(|| (i + 1) * N_THETA + j),
+                    (i + 1 < n_rho).then(|| (i + 1) * N_THETA + j),
                     j.checked_sub(1).map(|_| k - 1),
                     (j + 1 < N_THETA).then(|| k + 1),
                 ]
@@ -286,7 +329,7 @@ impl Table {
                 if i > 0 {
                     neighbours.push((i - 1) * N_THETA + j);
                 }
-                if i + 1 < N_RHO {
+                if i + 1 < n_rho {
                     neighbours.push((i + 1) * N_THETA + j);
                 }
                 if j > 0 {
@@ -315,22 +358,26 @@ impl Table {
         for k in 0..n {
             out[k] = node[k]
                 .or_else(|| {
-                    (0..N_RHO)
+                    (0..n_rho)
                         .filter_map(|i| node[i * N_THETA + k % N_THETA])
                         .next()
                 })
                 .unwrap_or([0.0, 0.0]);
         }
-        Table { node: out }
+        Table {
+            node: out,
+            rho_step,
+            n_rho,
+        }
     }
 
     /// Nodes that the build could not solve (for tests).
     #[cfg(test)]
     fn unsolved(&self) -> usize {
-        (0..N_RHO * N_THETA)
+        (0..self.n_rho * N_THETA)
             .filter(|&k| {
                 let c = newton(
-                    Table::target(k / N_THETA, k % N_THETA),
+                    Table::target(self.rho_step, k / N_THETA, k % N_THETA),
                     Shape {
                         xi: self.node[k][0],
                         eta: self.node[k][1],
@@ -355,10 +402,8 @@ mod tests {
         // collapsed switching-surface set) do not converge; they take a
         // neighbour's value.
         let unsolved = table.unsolved();
-        eprintln!("{unsolved} of {} nodes unsolved", N_RHO * N_THETA);
-        assert!(
-            unsolved * 200 < N_RHO * N_THETA,
-            "{unsolved} unsolved nodes"
-        );
+        let n = table.n_rho * N_THETA;
+        eprintln!("{unsolved} of {n} nodes unsolved");
+        assert!(unsolved * 200 < n, "{unsolved} unsolved nodes");
     }
 }

@@ -368,7 +368,7 @@ pub fn reference_time(w: [f64; 2], z: [f64; 2], t: f64, rot: [f64; 2], p: [f64; 
     let mut u = [d(t * rot[0]), d(t * rot[1]), d(p[0]), d(p[1])];
     let scale = z[0].hypot(z[1]).max(w[0].hypot(w[1]));
     let mut res = f64::INFINITY;
-    for _ in 0..4 {
+    for _ in 0..10 {
         let r = state_residual(&u, wd, zd);
         res = r.iter().map(|x| x.hi().abs()).fold(0.0, f64::max) / scale;
         if res < 1e-28 {
