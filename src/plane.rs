@@ -77,8 +77,10 @@ fn unit_scale<const N: usize>(v: &SVector<f64, N>) -> f64 {
     if m == 0.0 || !m.is_finite() {
         return 1.0;
     }
-    let e = m.log2().floor() as i32;
-    (2.0f64).powi(-e.clamp(-1000, 1000))
+    // The binary exponent of m, read from its bits (subnormals count as the
+    // smallest normal exponent; their scaling is then by 2^1022, still exact).
+    let e = (((m.to_bits() >> 52) & 0x7ff) as i32 - 1023).clamp(-1022, 1022);
+    f64::from_bits(((1023 - e) as u64) << 52)
 }
 
 /// Unit vector orthogonal to the unit vector `b` (zero for n = 1).

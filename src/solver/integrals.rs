@@ -63,6 +63,17 @@ pub struct FullMoments {
     pub db: M2,
 }
 
+/// `asinh(t)` for `t >= 0` as `ln_1p(t + t^2 / (1 + sqrt(1 + t^2)))`: exact to
+/// rounding for small `t`, and without the `hypot` of the library version.
+#[inline]
+fn asinh_nonneg(t: f64) -> f64 {
+    if t < 1e150 {
+        (t + t * t / (1.0 + t.mul_add(t, 1.0).sqrt())).ln_1p()
+    } else {
+        t.ln() + std::f64::consts::LN_2
+    }
+}
+
 /// Closed-form moments with the intermediates the derivatives reuse.
 struct Closed {
     moments: Moments,
@@ -181,7 +192,7 @@ impl Line {
         if x0 * xe > 0.0 {
             // Same side of the foot point: asinh(x1) - asinh(x0) folded into one asinh.
             let s = xe - x0;
-            (s * (x0 + xe) / (xe + x0 * we)).asinh()
+            asinh_nonneg(s * (x0 + xe) / (xe + x0 * we))
         } else {
             // The line passes its closest point to the origin inside the interval.
             let ad = self.d.abs();

@@ -277,7 +277,7 @@ pub fn solve<const N: usize>(
     // Scaled planar data (rbar = 1).
     let w = [red.w[0] / rbar, 0.0];
     let z = [red.z[0] / rbar, red.z[1] / rbar];
-    for (field, m) in [("w0", w[0].abs()), ("z0", z[0].hypot(z[1]))] {
+    for (field, m) in [("w0", w[0].abs()), ("z0", z[0].abs().max(z[1].abs()))] {
         if !m.is_finite() || m > MAX_SCALED {
             return Err(InputError::OutOfRange {
                 field,

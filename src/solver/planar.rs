@@ -265,7 +265,7 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
         rn = norm(r);
         // Quadratic convergence has ended once a full step gains less than a
         // factor 4 near the rounding floor: stop instead of chasing noise.
-        if rn < 1e3 * noise(&ev, gd_norm) && rn > 0.25 * previous {
+        if rn > 0.25 * previous && rn < 1e3 * noise(&ev, gd_norm) {
             break;
         }
     }

@@ -101,10 +101,11 @@ fn edge() -> &'static Edge {
 /// Newton start from the edge chart, for data near the switching surface
 /// whose `kappa` lies on the edge; `None` elsewhere.
 pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
-    let gn = g.norm();
-    if !(gn < 0.05) {
+    let gn2 = g.norm_sqr();
+    if !(gn2 < 0.0025) {
         return None;
     }
+    let gn = gn2.sqrt();
     let kappa = g.re / (gn * gn);
     let e = edge();
     let last = e.kappa.len() - 1;
