@@ -68,7 +68,7 @@ pub struct FullMoments {
 #[inline]
 fn asinh_nonneg(t: f64) -> f64 {
     if t < 1e150 {
-        (t + t * t / (1.0 + t.mul_add(t, 1.0).sqrt())).ln_1p()
+        (t + t * t / (1.0 + (t * t + 1.0).sqrt())).ln_1p()
     } else {
         t.ln() + std::f64::consts::LN_2
     }
@@ -101,7 +101,8 @@ impl Line {
     #[inline]
     pub fn new(p: V2) -> Self {
         // |P| stays far below 1e150 for every P the solver forms (|log(1 + P)| < 350).
-        let a = p[0].mul_add(p[0], p[1] * p[1]).sqrt();
+        // (Plain arithmetic: `mul_add` is a library call on targets without FMA.)
+        let a = (p[0] * p[0] + p[1] * p[1]).sqrt();
         if a < SMALL_P {
             return Line {
                 p,
@@ -122,8 +123,8 @@ impl Line {
     /// costate, the limit from larger `sigma` is returned).
     #[inline]
     pub fn control(&self, sigma: f64) -> V2 {
-        let v = [self.p[0].mul_add(sigma, 1.0), self.p[1] * sigma];
-        let n = v[0].mul_add(v[0], v[1] * v[1]).sqrt();
+        let v = [1.0 + self.p[0] * sigma, self.p[1] * sigma];
+        let n = (v[0] * v[0] + v[1] * v[1]).sqrt();
         if n > 0.0 {
             [v[0] / n, v[1] / n]
         } else {
@@ -152,7 +153,7 @@ impl Line {
     fn closed(&self, s: f64) -> Closed {
         let (a, x0, d) = (self.a, self.x0, self.d);
         let xe = x0 + a * s;
-        let we = d.mul_add(d, xe * xe).sqrt();
+        let we = (d * d + xe * xe).sqrt();
         let delta = self.delta(xe, we);
         // d * Delta and d^2 * Delta with the limit 0 at d = 0 (Delta ~ -2 ln|d|).
         let (d_delta, dd_delta) = if d == 0.0 {
@@ -317,8 +318,8 @@ impl Line {
             for sign in [-1.0, 1.0] {
                 let sig = 0.5 * (1.0 + sign * GL_X[k]);
                 let w = 0.5 * GL_W[k];
-                let v = [self.p[0].mul_add(sig, 1.0), self.p[1] * sig];
-                let n = v[0].mul_add(v[0], v[1] * v[1]).sqrt();
+                let v = [1.0 + self.p[0] * sig, self.p[1] * sig];
+                let n = (v[0] * v[0] + v[1] * v[1]).sqrt();
                 let u = [v[0] / n, v[1] / n];
                 let up = [-u[1], u[0]];
                 let wb = w * (1.0 - sig);

@@ -51,9 +51,9 @@ impl Shape {
         let y = self.y();
         let (s, c) = y.sin_cos();
         let r = self.xi.exp();
-        // cos y - 1 without cancellation near y = 0 or 2 pi.
-        let cm1 = if c > 0.0 { -s * s / (1.0 + c) } else { c - 1.0 };
-        let p = [self.xi.exp_m1().mul_add(c, cm1), r * s];
+        // Everything downstream uses 1 + P sigma, so P needs absolute, not
+        // relative, accuracy.
+        let p = [r * c - 1.0, r * s];
         Geometry {
             p,
             f: C64::new(r * c, r * s),
@@ -210,7 +210,7 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
         let se = -(-c0.im * r.re + c0.re * r.im) / det;
         // Near bang-bang (the costate line passing close to the origin) the
         // moments curve sharply in P, so the first-order correction is not enough.
-        let regular = ev.p[1].abs() > 1e-3 * ev.p[0].hypot(ev.p[1]);
+        let regular = ev.p[1] * ev.p[1] > 1e-6 * (ev.p[0] * ev.p[0] + ev.p[1] * ev.p[1]);
         if rn < tolerances::NEWTON_FINAL_STEP
             && regular
             && gd_norm > 1e-3
@@ -287,12 +287,8 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
 /// (taken at the data, `|G_data|`, which the converged model value equals).
 #[inline]
 fn noise(ev: &Eval, gd_norm: f64) -> f64 {
-    let a = ev.moments.a[0]
-        .mul_add(ev.moments.a[0], ev.moments.a[1] * ev.moments.a[1])
-        .sqrt();
-    let b = ev.moments.b[0]
-        .mul_add(ev.moments.b[0], ev.moments.b[1] * ev.moments.b[1])
-        .sqrt();
+    let a = (ev.moments.a[0] * ev.moments.a[0] + ev.moments.a[1] * ev.moments.a[1]).sqrt();
+    let b = (ev.moments.b[0] * ev.moments.b[0] + ev.moments.b[1] * ev.moments.b[1]).sqrt();
     let j = (ev.g - SQRT_2).norm_sqr().sqrt();
     f64::EPSILON * (SQRT_2 + j * (1.0 / a + 1.5 / b)) / gd_norm
 }
