@@ -30,8 +30,8 @@ pub enum InputError {
     /// The dimension is zero or larger than the dynamic entry point supports.
     #[error("dimension {0} is not supported (1 to {max})", max = crate::MAX_DYNAMIC_DIM)]
     UnsupportedDimension(usize),
-    /// The data is so large that the scaled problem overflows f64.
-    #[error("{field} is too large to solve in f64 (|{field}| / rbar = {magnitude:e})")]
+    /// The data scaled by `1/rbar` is outside `[1e-150, 1e150]` (and not zero).
+    #[error("{field} is out of the range solved in f64 (|{field}| / rbar = {magnitude:e}, allowed 1e-150 to 1e150)")]
     OutOfRange {
         /// `"w0"` or `"z0"`.
         field: &'static str,

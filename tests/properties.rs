@@ -176,3 +176,22 @@ fn forward_simulation_reaches_the_goal() {
     }
     assert!(x.norm() < 1e-9 && v.norm() < 1e-9, "{x:?} {v:?}");
 }
+
+#[test]
+fn regression_underflowed_position_is_rejected_not_hung() {
+    // |w0| / rbar = 1e-372 underflowed to zero and sent NaN into an SVD that
+    // never returned; now the scaled range is checked and the SVD is capped.
+    let w = Vector3::new(
+        1.1908176562053385e-172,
+        3.822422917058244e-173,
+        -1.7560390455305113e-172,
+    );
+    let z = Vector3::new(17697787597903.96, 18283086970769.31, -13214233395346.842);
+    assert!(matches!(
+        solve(&w, &z, 1.0000000000000005e200),
+        Err(SolveError::Input(InputError::OutOfRange {
+            field: "w0",
+            ..
+        }))
+    ));
+}

@@ -235,6 +235,9 @@ impl<const N: usize> Solution<N> {
 /// products of the data would leave the range of f64.
 pub const MAX_SCALED: f64 = 1e150;
 
+/// Smallest nonzero `|w0| / rbar` and `|z0| / rbar` solved (see [`MAX_SCALED`]).
+pub const MIN_SCALED: f64 = 1e-150;
+
 /// Validates the input of a solve.
 fn check<const N: usize>(
     w0: &SVector<f64, N>,
@@ -277,8 +280,17 @@ pub fn solve<const N: usize>(
     // Scaled planar data (rbar = 1).
     let w = [red.w[0] / rbar, 0.0];
     let z = [red.z[0] / rbar, red.z[1] / rbar];
-    for (field, m) in [("w0", w[0].abs()), ("z0", z[0].abs().max(z[1].abs()))] {
-        if !m.is_finite() || m > MAX_SCALED {
+    let scaled = [
+        ("w0", w[0].abs(), red.w[0]),
+        (
+            "z0",
+            z[0].abs().max(z[1].abs()),
+            red.z[0].abs().max(red.z[1]),
+        ),
+    ];
+    for (field, m, original) in scaled {
+        // Too large, or a nonzero value lost to underflow in the scaling.
+        if !m.is_finite() || m > MAX_SCALED || (original != 0.0 && m < MIN_SCALED) {
             return Err(InputError::OutOfRange {
                 field,
                 magnitude: m,
@@ -329,7 +341,10 @@ pub fn solve<const N: usize>(
             };
             let (mut t_final, mut rot) =
                 read(Complex::new(c.a[0], c.a[1]), Complex::new(c.b[0], c.b[1]));
-            if nrm(g) < tolerances::STATE_REFINEMENT_BELOW && t_final.is_finite() {
+            // Near the switching surface the shape residual cancels; anywhere
+            // the shape equations failed, the state equations get a try too.
+            if (nrm(g) < tolerances::STATE_REFINEMENT_BELOW || !c.converged) && t_final.is_finite()
+            {
                 // More iterations when the shape equations did not converge.
                 let iterations = if c.converged { 4 } else { 40 };
                 let (v, p, a, b, r) = planar::refine_on_state(w, z, rot * t_final, c.p, iterations);

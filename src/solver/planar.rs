@@ -241,7 +241,14 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
         }
         let mut lambda = 1.0;
         let mut accepted = false;
-        for _ in 0..limits.backtracks {
+        // At the rounding floor a step that does not help will not help when
+        // halved either: give up after two tries instead of forty.
+        let backtracks = if rn < tolerances::SHAPE_NOISE_FACTOR * noise(&ev, shape, gd_norm) {
+            2
+        } else {
+            limits.backtracks
+        };
+        for _ in 0..backtracks {
             let trial = Shape {
                 xi: shape.xi + lambda * sx,
                 eta: shape.eta + lambda * se,
@@ -265,11 +272,12 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
         rn = norm(r);
         // Quadratic convergence has ended once a full step gains less than a
         // factor 4 near the rounding floor: stop instead of chasing noise.
-        if rn > 0.25 * previous && rn < 1e3 * noise(&ev, gd_norm) {
+        if rn > 0.25 * previous && rn < tolerances::SHAPE_NOISE_FACTOR * noise(&ev, shape, gd_norm)
+        {
             break;
         }
     }
-    let floor = noise(&ev, gd_norm);
+    let floor = noise(&ev, shape, gd_norm);
     Converged {
         shape,
         p: ev.p,
@@ -285,12 +293,16 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
 /// carry absolute errors of a few ulps, which `J = -A conj(B) / |B|^1.5`
 /// amplifies by `1/|A|` and `1/|B|`, and `G = J + sqrt 2` by `1/|G|`
 /// (taken at the data, `|G_data|`, which the converged model value equals).
+/// The unknowns themselves are rounded too: near bang-bang `G` is steep in
+/// them, and their last bit moves it by `|dG/dxi| eps |xi|` and likewise.
 #[inline]
-fn noise(ev: &Eval, gd_norm: f64) -> f64 {
+fn noise(ev: &Eval, shape: Shape, gd_norm: f64) -> f64 {
     let a = (ev.moments.a[0] * ev.moments.a[0] + ev.moments.a[1] * ev.moments.a[1]).sqrt();
     let b = (ev.moments.b[0] * ev.moments.b[0] + ev.moments.b[1] * ev.moments.b[1]).sqrt();
     let j = (ev.g - SQRT_2).norm_sqr().sqrt();
-    f64::EPSILON * (SQRT_2 + j * (1.0 / a + 1.5 / b)) / gd_norm
+    let unknowns = ev.dg[0].norm_sqr().sqrt() * (1.0 + shape.xi.abs())
+        + ev.dg[1].norm_sqr().sqrt() * (1.0 + shape.eta.abs());
+    f64::EPSILON * (SQRT_2 + j * (1.0 / a + 1.5 / b) + unknowns) / gd_norm
 }
 
 /// One Newton step from `shape` (no line search), for building the table.
@@ -311,7 +323,7 @@ pub(crate) fn newton_step(g_d: C64, shape: Shape) -> Option<Shape> {
 
 /// Solves the shape equations with the tabulated start.
 pub(crate) fn solve_shape(g_d: C64) -> Converged {
-    let mut start = table::start(g_d);
+    let mut start = table::pole_start(g_d).unwrap_or_else(|| table::start(g_d));
     if let Some(edge) = table::edge_start(g_d) {
         // Near the switching surface both charts offer a start: take the one
         // with the smaller residual.
@@ -326,6 +338,11 @@ pub(crate) fn solve_shape(g_d: C64) -> Converged {
     }
     // Fallback: continuation in |G| from a shape farther from the switching
     // surface (same direction about J = -sqrt 2), where the start is good.
+    if !(g_d.norm() < 1.0) {
+        // Far from the switching surface (the pole, w0 -> 0): the caller
+        // refines on the state equations.
+        return c;
+    }
     let lift = (0.05 / g_d.norm()).clamp(1e4, 1e12).log10();
     let mut shape = table::start(g_d * 10f64.powf(lift));
     let mut last = c;
@@ -469,7 +486,13 @@ pub(crate) fn refine_on_state(
             let d2 = -(v * nv * db);
             jac.set_column(2 + j, &(Vector4::new(d1.re, d1.im, d2.re, d2.im) / scale));
         }
-        let svd = jac.svd(true, true);
+        if !jac.iter().all(|x| x.is_finite()) {
+            break;
+        }
+        // nalgebra's plain `svd` iterates without limit on some inputs: cap it.
+        let Some(svd) = jac.try_svd(true, true, f64::EPSILON, 200) else {
+            break;
+        };
         let Ok(step) = svd.solve(&(-r), 1e-13 * svd.singular_values.max()) else {
             break;
         };

@@ -98,6 +98,55 @@ fn edge() -> &'static Edge {
     })
 }
 
+/// Linearization of `B` about its zero `P* = (-(2 + sqrt 2), 0)` (bang-bang
+/// switching at `sigma = 1 - 1/sqrt 2`, which reaches rest at the origin from
+/// `w0 = 0`): `A(P*)` and `(dB/dP)^-1`.
+struct Pole {
+    a: Complex<f64>,
+    inv_db: [[f64; 2]; 2],
+}
+
+static POLE: OnceLock<Pole> = OnceLock::new();
+
+const P_POLE: f64 = -(2.0 + std::f64::consts::SQRT_2);
+
+/// Newton start for `|J| -> inf` (`w0 -> 0`), above the table: there
+/// `B = -|A|^3 conj(J / A) / |J|^3` is small and `P = P* + (dB/dP)^-1 B`.
+pub(crate) fn pole_start(g: Complex<f64>) -> Option<Shape> {
+    let j = g - std::f64::consts::SQRT_2;
+    if !(0.5 * j.norm_sqr().ln() > RHO_MAX - 1.0) {
+        return None;
+    }
+    let pole = POLE.get_or_init(|| {
+        // Just off the bang-bang line, where the closed forms are regular.
+        let m = super::integrals::Line::new([P_POLE, -1e-9]).full();
+        let d = m.db;
+        let det = d[0][0] * d[1][1] - d[0][1] * d[1][0];
+        Pole {
+            a: Complex::new(m.a[0], m.a[1]),
+            inv_db: [
+                [d[1][1] / det, -d[0][1] / det],
+                [-d[1][0] / det, d[0][0] / det],
+            ],
+        }
+    });
+    let na = pole.a.norm();
+    let nj = j.norm();
+    let b = -(j / pole.a).conj() * (na * na * na / (nj * nj * nj));
+    let dp = [
+        pole.inv_db[0][0] * b.re + pole.inv_db[0][1] * b.im,
+        pole.inv_db[1][0] * b.re + pole.inv_db[1][1] * b.im,
+    ];
+    let f = Complex::new(1.0 + P_POLE + dp[0], dp[1]);
+    let mut y = f.im.atan2(f.re);
+    if y <= 0.0 {
+        y += 2.0 * PI;
+    }
+    let xi = 0.5 * f.norm_sqr().ln();
+    let eta = (y / (2.0 * PI - y)).ln();
+    (xi.is_finite() && eta.is_finite()).then_some(Shape { xi, eta })
+}
+
 /// Newton start from the edge chart, for data near the switching surface
 /// whose `kappa` lies on the edge; `None` elsewhere.
 pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
