@@ -77,6 +77,7 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 /// then the cases in batches of 1000.
 pub fn run(n: usize, seed: u64) -> BenchReport {
     let cases = cases(n.max(1), seed);
+    crate::warm_up();
     for k in 0..10_000 {
         let (w, z) = &cases[k % cases.len()];
         let _ = black_box(solve(black_box(w), black_box(z), BENCH_RBAR));

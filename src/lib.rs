@@ -12,6 +12,7 @@
 //!
 //! ```
 //! use nalgebra::Vector3;
+//! tangent::warm_up(); // optional: build the start tables now, not on the first solve
 //! let w0 = Vector3::new(0.4, -0.2, 0.1); // position relative to the goal (m)
 //! let z0 = Vector3::new(0.0, 0.5, 0.0); // velocity (m/s)
 //! let sol = tangent::solve(&w0, &z0, 2.0).unwrap(); // |a| <= 2 m/s^2
@@ -33,7 +34,7 @@ pub mod verify;
 
 pub use dynamic::{solve_slice, AnySolution};
 pub use error::{InputError, SolveError};
-pub use solver::{solve, Case, Solution, State, TangentLaw};
+pub use solver::{solve, warm_up, Case, Solution, State, TangentLaw};
 
 /// Largest dimension accepted by the slice entry point [`solve_slice`].
 pub const MAX_DYNAMIC_DIM: usize = 3;

@@ -62,10 +62,18 @@ pub struct Reduction<const N: usize> {
     pub span: Span,
 }
 
-/// `a b - c d` with one rounding error (Kahan's algorithm).
+/// `a b - c d` with one rounding error (Kahan's algorithm), computed plainly
+/// first: only when the two products nearly cancel is the fused form needed
+/// (`mul_add` is a library call on targets without FMA).
 #[inline]
 pub(crate) fn diff_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
-    let cd = c * d;
+    let (ab, cd) = (a * b, c * d);
+    let plain = ab - cd;
+    if plain.abs() > 0.25 * (ab.abs() + cd.abs()) {
+        // The products carry at most 2^-53 relative error each, so without
+        // cancellation the plain difference is within a few ulps.
+        return plain;
+    }
     let err = (-c).mul_add(d, cd);
     a.mul_add(b, -cd) + err
 }

@@ -231,6 +231,13 @@ impl<const N: usize> Solution<N> {
     }
 }
 
+/// Builds the solver's start tables (about 30 ms, once per process) so that
+/// the first [`solve`] is as fast as the others; call it at start-up in
+/// real-time code. Solving without it is correct, the first call is slower.
+pub fn warm_up() {
+    table::warm_up();
+}
+
 /// Largest `|w0| / rbar` and `|z0| / rbar` solved: beyond, squares and
 /// products of the data would leave the range of f64.
 pub const MAX_SCALED: f64 = 1e150;

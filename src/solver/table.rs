@@ -114,7 +114,9 @@ const P_POLE: f64 = -(2.0 + std::f64::consts::SQRT_2);
 /// `B = -|A|^3 conj(J / A) / |J|^3` is small and `P = P* + (dB/dP)^-1 B`.
 pub(crate) fn pole_start(g: Complex<f64>) -> Option<Shape> {
     let j = g - std::f64::consts::SQRT_2;
-    if !(0.5 * j.norm_sqr().ln() > RHO_MAX - 1.0) {
+    // |J| > e^(RHO_MAX - 1), compared without a logarithm.
+    const POLE_J2: f64 = 3.584912846131592e9; // e^(2 * 11)
+    if !(j.norm_sqr() > POLE_J2) {
         return None;
     }
     let pole = POLE.get_or_init(|| {
@@ -181,6 +183,12 @@ pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
 /// The shared table, built on first use.
 pub(crate) fn get() -> &'static Table {
     TABLE.get_or_init(Table::build)
+}
+
+/// Builds every table now (they are otherwise built on first use).
+pub(crate) fn warm_up() {
+    let _ = get();
+    let _ = edge();
 }
 
 /// Newton start for data with `G = J_data + sqrt 2`.
