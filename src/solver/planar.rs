@@ -7,7 +7,7 @@
 //! `J(P) = -A(P) conj(B(P)) / |B(P)|^(3/2)`.
 //!
 //! Unknowns: `L = log(1 + P) = xi + i y` with `y in (0, 2 pi)` written as
-//! `y = 2 pi / (1 + exp(-eta))`. In `(xi, eta)` every optimal control is a
+//! `y = 4 atan(exp(eta))`. In `(xi, eta)` every optimal control is a
 //! finite point: the bang-bang controls (data colinear) are the line
 //! `y = pi`, and the set that collapses onto the 1-D switching surface
 //! `J = -sqrt 2` (constant control) is at infinity. The residual is
@@ -19,7 +19,7 @@ use super::integrals::{FullMoments, Line, V2};
 use super::table;
 use crate::tolerances;
 use nalgebra::Complex;
-use std::f64::consts::{SQRT_2, TAU};
+use std::f64::consts::SQRT_2;
 
 type C64 = Complex<f64>;
 
@@ -28,7 +28,7 @@ type C64 = Complex<f64>;
 pub struct Shape {
     /// `Re log(1 + P)`.
     pub xi: f64,
-    /// Logit of `Im log(1 + P) / (2 pi)`.
+    /// `ln tan(y / 4)`, `y = Im log(1 + P)` (a logit-like map of `(0, 2 pi)` onto the line).
     pub eta: f64,
 }
 
@@ -39,17 +39,42 @@ impl Shape {
         self.geometry().p
     }
 
-    /// `Im log(1 + P)` in `(0, 2 pi)`.
+    /// `Im log(1 + P)` in `(0, 2 pi)`: `y = 4 atan(exp(eta))`.
     #[inline]
     pub fn y(&self) -> f64 {
-        TAU / (1.0 + (-self.eta).exp())
+        4.0 * self.eta.exp().atan()
     }
 
-    /// `P`, `f = 1 + P` and `y`, sharing one `exp` and one `sin_cos`.
+    /// The `eta` of a given `y` in `(0, 2 pi)`.
+    #[inline]
+    pub fn eta_of(y: f64) -> f64 {
+        (0.25 * y).tan().ln()
+    }
+
+    /// `P`, `f = 1 + P` and `dy/deta`, from one `exp` for each unknown and
+    /// no trigonometry: with `t = tan(y/4) = exp(eta)`, `cos(y/2)` and
+    /// `sin(y/2)` are rational in `t`.
     #[inline]
     fn geometry(&self) -> Geometry {
-        let y = self.y();
-        let (s, c) = y.sin_cos();
+        let t = self.eta.exp();
+        let (c2, s2) = if t <= 1.0 {
+            let d = 1.0 / (1.0 + t * t);
+            ((1.0 - t * t) * d, 2.0 * t * d)
+        } else {
+            // Same in 1/t, so that t -> inf (y -> 2 pi) keeps its precision.
+            let u = 1.0 / t;
+            let d = 1.0 / (1.0 + u * u);
+            ((u * u - 1.0) * d, 2.0 * u * d)
+        };
+        let (c, s) = (c2 * c2 - s2 * s2, 2.0 * s2 * c2);
+        // At eta = 0 exactly (y = pi) the rational form gives sin y = 0 and P
+        // lands exactly on the bang-bang line, where the Jacobian is singular;
+        // keep it one rounding off, as sin(pi) is in floating point.
+        let s = if s == 0.0 && t.is_finite() && t > 0.0 {
+            1.2246467991473532e-16
+        } else {
+            s
+        };
         let r = self.xi.exp();
         // Everything downstream uses 1 + P sigma, so P needs absolute, not
         // relative, accuracy.
@@ -57,7 +82,8 @@ impl Shape {
         Geometry {
             p,
             f: C64::new(r * c, r * s),
-            y,
+            // dy/deta = 4 t / (1 + t^2) = 2 sin(y/2).
+            dy_deta: 2.0 * s2,
         }
     }
 }
@@ -65,7 +91,7 @@ impl Shape {
 struct Geometry {
     p: V2,
     f: C64,
-    y: f64,
+    dy_deta: f64,
 }
 
 /// Shape invariant of the model and its derivatives in the unknowns.
@@ -105,11 +131,10 @@ pub(crate) fn eval(shape: Shape) -> Eval {
         let bdb = b.re * db.re + b.im * db.im;
         *djc = -(da * b.conj() + a * db.conj()) * k + j * (-1.5 * bdb / nb2);
     }
-    // dP/dxi = f, dP/dy = i f, dy/deta = y (2 pi - y) / (2 pi).
-    let (y, f) = (geo.y, geo.f);
+    // dP/dxi = f, dP/dy = i f.
+    let (f, dy_deta) = (geo.f, geo.dy_deta);
     let dxi = dj[0] * f.re + dj[1] * f.im;
     let dy = -dj[0] * f.im + dj[1] * f.re;
-    let dy_deta = y * (TAU - y) / TAU;
     Eval {
         g: j + SQRT_2,
         dg: [dxi, dy * dy_deta],

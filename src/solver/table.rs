@@ -76,7 +76,7 @@ fn edge() -> &'static Edge {
         let at = |xi: f64, gap: f64| {
             eval(Shape {
                 xi,
-                eta: ((std::f64::consts::TAU - gap) / gap).ln(),
+                eta: Shape::eta_of(std::f64::consts::TAU - gap),
             })
             .g
         };
@@ -145,7 +145,7 @@ pub(crate) fn pole_start(g: Complex<f64>) -> Option<Shape> {
         y += 2.0 * PI;
     }
     let xi = 0.5 * f.norm_sqr().ln();
-    let eta = (y / (2.0 * PI - y)).ln();
+    let eta = Shape::eta_of(y);
     (xi.is_finite() && eta.is_finite()).then_some(Shape { xi, eta })
 }
 
@@ -172,7 +172,7 @@ pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
     if !(gap < 0.5) {
         return None;
     }
-    let eta = ((std::f64::consts::TAU - gap) / gap).ln();
+    let eta = Shape::eta_of(std::f64::consts::TAU - gap);
     Some(if g.im >= 0.0 {
         Shape { xi, eta }
     } else {
@@ -429,6 +429,28 @@ impl Table {
         }
     }
 
+    /// Unsolved nodes away from the collapsed corner (for tests).
+    #[cfg(test)]
+    fn unsolved_outside_corner(&self) -> usize {
+        (0..self.n_rho * N_THETA)
+            .filter(|&k| {
+                let (i, j) = (k / N_THETA, k % N_THETA);
+                let rho = RHO_MIN + i as f64 * self.rho_step;
+                let theta = j as f64 * THETA_STEP;
+                let corner = rho < -4.0 && (theta - PI / 2.0).abs() < 0.3;
+                !corner
+                    && !newton(
+                        Table::target(self.rho_step, i, j),
+                        Shape {
+                            xi: self.node[k][0],
+                            eta: self.node[k][1],
+                        },
+                    )
+                    .converged
+            })
+            .count()
+    }
+
     /// Nodes that the build could not solve (for tests).
     #[cfg(test)]
     fn unsolved(&self) -> usize {
@@ -460,8 +482,14 @@ mod tests {
         // collapsed switching-surface set) do not converge; they take a
         // neighbour's value.
         let unsolved = table.unsolved();
+        let corner = table.unsolved_outside_corner();
+        eprintln!("{corner} unsolved outside the corner");
         let n = table.n_rho * N_THETA;
         eprintln!("{unsolved} of {n} nodes unsolved");
         assert!(unsolved * 200 < n, "{unsolved} unsolved nodes");
+        assert!(
+            corner * 2000 < n,
+            "{corner} unsolved nodes outside the corner"
+        );
     }
 }
