@@ -361,6 +361,14 @@ pub(crate) fn solve_shape(g_d: C64) -> Converged {
     if c.converged {
         return c;
     }
+    if g_d.norm() < tolerances::STATE_REFINEMENT_BELOW {
+        // Near the switching surface: Newton in (ln|G|, kappa) from the same
+        // start, finished by the caller's refinement on the state equations.
+        let k = newton_kappa(g_d, start);
+        if k.residual < 1e-9 {
+            return k;
+        }
+    }
     // Fallback: continuation in |G| from a shape farther from the switching
     // surface (same direction about J = -sqrt 2), where the start is good.
     if !(g_d.norm() < 1.0) {
