@@ -6,24 +6,16 @@ use nalgebra::Vector3;
 use std::hint::black_box;
 use tangent::rng::SplitMix64;
 
+/// The `tangent bench` cases (uniform in [-1, 1]^3, rbar = 2), reshaped per family.
 fn family(name: &str, n: usize) -> Vec<(Vector3<f64>, Vector3<f64>, f64)> {
-    let mut g = SplitMix64::new(42);
-    let u = |g: &mut SplitMix64| {
-        Vector3::new(
-            g.uniform(-1.0, 1.0),
-            g.uniform(-1.0, 1.0),
-            g.uniform(-1.0, 1.0),
-        )
-    };
-    (0..n)
-        .map(|_| {
-            let (a, b) = (u(&mut g), u(&mut g));
-            match name {
-                "near_colinear" => (a, a * g.uniform(-2.0, 2.0) + b * 1e-9, 1.0),
-                "extreme_ratio" => (a * 1e-6, b * 1e3, 1.0),
-                "colinear" => (a, a * g.uniform(-2.0, 2.0), 1.0),
-                _ => (a, b, 2.0),
-            }
+    let mut g = SplitMix64::new(7);
+    tangent::bench::cases(n, 42)
+        .into_iter()
+        .map(|(a, b)| match name {
+            "near_colinear" => (a, a * g.uniform(-2.0, 2.0) + b * 1e-9, 1.0),
+            "extreme_ratio" => (a * 1e-6, b * 1e3, 1.0),
+            "colinear" => (a, a * g.uniform(-2.0, 2.0), 1.0),
+            _ => (a, b, tangent::bench::BENCH_RBAR),
         })
         .collect()
 }
