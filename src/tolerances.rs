@@ -17,6 +17,11 @@ pub const SHAPE_RESIDUAL: f64 = 4.0 * f64::EPSILON;
 /// term is large.
 pub const NEWTON_FINAL_STEP: f64 = 1e-9;
 
+/// Below this `|J + sqrt 2|` the solver also tries Newton in the coordinates
+/// `(ln|G|, Re G / |G|^2)` of the switching surface when the plain shape
+/// Newton fails (the same bound as the edge chart of the start table).
+pub const NEAR_SWITCHING_SURFACE: f64 = 0.05;
+
 /// Data whose shape is this close to the switching surface
 /// (`|J + sqrt 2|`, dimensionless) get a refinement on the state equations,
 /// which carry no cancellation.

@@ -195,3 +195,29 @@ fn regression_underflowed_position_is_rejected_not_hung() {
         }))
     ));
 }
+
+/// Two states next to the switching surface that the 1e7-case run found
+/// unsolved: the first just below the edge chart's range, the second where
+/// the table's start is poor; both are solved by the kappa Newton and the
+/// refinement on the state equations.
+#[test]
+fn regression_switching_surface_cases_of_the_ten_million_run() {
+    let cases = [
+        (
+            [0.5317140387544926, 1.093841626459915, 0.3630437799857046],
+            [
+                -0.8175413713493164,
+                -1.6816175290946698,
+                -0.5581718114262304,
+            ],
+        ),
+        (
+            [0.7389586448520598, 0.9081683748474992, -0.8902625897880729],
+            [-1.050563355652143, -1.308755824378917, 1.263229028325893],
+        ),
+    ];
+    for (w, z) in cases {
+        let s = solve(&Vector3::from(w), &Vector3::from(z), 1.5).unwrap();
+        assert!(verify::verify(&s).check().is_ok());
+    }
+}

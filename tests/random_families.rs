@@ -41,12 +41,23 @@ fn every_family_verifies() {
     }
 }
 
-#[test]
-#[ignore = "10^7 cases per family: run with --ignored in release mode"]
-fn every_family_verifies_ten_million() {
-    for (i, name) in FAMILIES.iter().enumerate() {
-        run_family(name, 10_000_000, 2000 + i as u64);
-    }
+macro_rules! ten_million {
+    ($($name:ident: $family:literal, $seed:literal;)*) => {$(
+        #[test]
+        #[ignore = "10^7 cases: run with --ignored in release mode (a few minutes each)"]
+        fn $name() {
+            run_family($family, 10_000_000, $seed);
+        }
+    )*};
+}
+
+ten_million! {
+    ten_million_uniform: "uniform", 2000;
+    ten_million_near_colinear: "near_colinear", 2001;
+    ten_million_switching_surface: "switching_surface", 2002;
+    ten_million_extreme_ratio: "extreme_ratio", 2003;
+    ten_million_magnitudes: "magnitudes", 2004;
+    ten_million_colinear: "colinear", 2005;
 }
 
 /// Relative error of T against the reference, for the planar cases of a family.

@@ -361,7 +361,7 @@ pub(crate) fn solve_shape(g_d: C64) -> Converged {
     if c.converged {
         return c;
     }
-    if g_d.norm() < tolerances::STATE_REFINEMENT_BELOW {
+    if g_d.norm() < tolerances::NEAR_SWITCHING_SURFACE {
         // Near the switching surface: Newton in (ln|G|, kappa) from the same
         // start, finished by the caller's refinement on the state equations.
         let k = newton_kappa(g_d, start);
@@ -388,7 +388,7 @@ pub(crate) fn solve_shape(g_d: C64) -> Converged {
     if last.converged {
         return last;
     }
-    if g_d.norm() < tolerances::STATE_REFINEMENT_BELOW {
+    if g_d.norm() < tolerances::NEAR_SWITCHING_SURFACE {
         // Near the switching surface the direction of G about J = -sqrt 2 is
         // pi/2 to first order whatever the position along the collapsed set;
         // kappa = Re G / |G|^2 resolves that position. Newton in these
