@@ -31,7 +31,7 @@ pub const STATE_REFINEMENT_BELOW: f64 = 1e-3;
 /// converged) when the state residual, relative to `max(|w|, |z|)` of the
 /// scaled data, is below this (a margin below [`STATE_RESIDUAL`], the
 /// verification contract).
-pub const STATE_REFINED: f64 = 4e-12;
+pub const STATE_REFINED: f64 = 8e-12;
 
 /// Most Newton iterations of the fast planar solver before it reports
 /// `SolveStatus::NotConverged`.

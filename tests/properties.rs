@@ -221,3 +221,17 @@ fn regression_switching_surface_cases_of_the_ten_million_run() {
         assert!(verify::verify(&s).check().is_ok());
     }
 }
+
+/// Third case of the 1e7-case run: the refinement on the state equations
+/// stops at a relative residual of 6e-12, inside the verification contract.
+#[test]
+fn regression_switching_surface_refinement_floor() {
+    let w = Vector3::new(0.4910251184063111, 0.4637525338210865, 1.148061418006064);
+    let z = Vector3::new(
+        -0.7369096480597281,
+        -0.6959772901226692,
+        -1.7229544424819372,
+    );
+    let s = solve(&w, &z, 1.5).unwrap();
+    assert!(verify::verify(&s).check().is_ok());
+}
