@@ -22,9 +22,9 @@ pub struct Verification {
     pub control_norm_error: f64,
     /// Hamiltonian at `t = 0`, `1 + g.z0 + h(0).r(0)` (zero when optimal).
     pub hamiltonian: f64,
-    /// Size of the terms of `H(0)`, `1 + |g| |z0| + rbar |h(0)|`: the
-    /// Hamiltonian is a difference of terms this large, so it is checked
-    /// relative to it.
+    /// Size of the costate terms, `1 + |g| (|z0| + rbar T) + rbar |h(0)|`:
+    /// `H(0)` and eq. (17) are differences of terms this large, so they are
+    /// checked relative to it.
     pub hamiltonian_scale: f64,
     /// Paper eq. (17), `1 - rbar |h(T)|`.
     pub transversality: f64,
@@ -89,8 +89,11 @@ impl Verification {
         // and the costate (which is not unique on the surface itself).
         let forward = CONDITIONING_FACTOR * (self.start_error + f64::EPSILON) * self.conditioning;
         let optimality = TRANSVERSALITY + forward;
+        // H(0) and eq. (17) are differences of costate terms, which grow
+        // without bound as the control turns faster (|P| -> inf): check them
+        // relative to the size of those terms.
         if !(self.hamiltonian.abs() <= optimality * self.hamiltonian_scale
-            && self.transversality.abs() <= optimality)
+            && self.transversality.abs() <= optimality * self.hamiltonian_scale)
         {
             return Err(Violation::Optimality);
         }
@@ -227,7 +230,7 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
     let h0 = Vector2::new(c[2], c[3]);
     let ht = h0 - g * tf;
     let hamiltonian = 1.0 + g.dot(&z) - rbar * h0.norm();
-    let hamiltonian_scale = 1.0 + g.norm() * z.norm() + rbar * h0.norm();
+    let hamiltonian_scale = 1.0 + g.norm() * (z.norm() + rbar * tf) + rbar * h0.norm();
     let transversality = 1.0 - rbar * ht.norm();
     let u0 = law.e + law.p * tf;
     let turn = (law.e.perp(&u0)).atan2(law.e.dot(&u0)).abs();
