@@ -25,12 +25,12 @@ pub const NEAR_SWITCHING_SURFACE: f64 = 0.05;
 /// Data whose shape is this close to the switching surface
 /// (`|J + sqrt 2|`, dimensionless) get a refinement on the state equations,
 /// which carry no cancellation.
-pub const STATE_REFINEMENT_BELOW: f64 = 1e-3;
+pub const STATE_REFINEMENT_BELOW: f64 = 1e-2;
 
 /// A refinement on the state equations is accepted (and makes the solve
-/// converged) when the state residual, relative to `max(|w|, |z|)` of the
-/// scaled data, is below this (a margin below [`STATE_RESIDUAL`], the
-/// verification contract).
+/// converged) when its error in the verification's measure
+/// (`|dw| / (rbar T^2) + |dz| / (rbar T)`) is below this, inside
+/// [`STATE_RESIDUAL`], the verification contract.
 pub const STATE_REFINED: f64 = 8e-12;
 
 /// Most Newton iterations of the fast planar solver before it reports

@@ -245,3 +245,21 @@ fn regression_transversality_with_a_large_costate() {
     let s = solve(&w, &z, 1.5).unwrap();
     assert!(verify::verify(&s).check().is_ok());
 }
+
+/// Fifth case of the 1e7-case run: the refinement was accepted on a residual
+/// measured differently from the verification's; both now use one measure.
+#[test]
+fn regression_refinement_accepted_in_the_verification_measure() {
+    let w = Vector3::new(
+        -0.3752542404372665,
+        -0.3469859902371589,
+        -0.46588199001462177,
+    );
+    let z = Vector3::new(0.7825878782922868, 0.7234348887061416, 0.9689615789689257);
+    let s = solve(&w, &z, 1.5).unwrap();
+    assert!(
+        verify::verify(&s).check().is_ok(),
+        "{:?}",
+        verify::verify(&s)
+    );
+}

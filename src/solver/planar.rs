@@ -474,7 +474,8 @@ fn newton_kappa(g_d: C64, start: Shape) -> Converged {
 /// carry no cancellation. The Jacobian is nearly singular along the collapsed
 /// set (moving `P` along it hardly changes the motion), so the steps are
 /// minimum-norm (truncated SVD): they fix `T` and leave the undetermined
-/// direction alone.
+/// direction alone. Returns `v`, `P`, `A`, `B` and the remaining error in
+/// the measure of [`crate::verify::Verification::start_error`].
 pub(crate) fn refine_on_state(
     w: V2,
     z: V2,
@@ -547,5 +548,8 @@ pub(crate) fn refine_on_state(
             break;
         }
     }
-    (v, p, m.a, m.b, r.norm())
+    // Report the error in the measure of the verification: |dw|/T^2 + |dz|/T.
+    let t = v.norm();
+    let (dz, dw) = (r[0].hypot(r[1]) * scale, r[2].hypot(r[3]) * scale);
+    (v, p, m.a, m.b, dw / (t * t) + dz / t)
 }
