@@ -263,3 +263,15 @@ fn regression_refinement_accepted_in_the_verification_measure() {
         verify::verify(&s)
     );
 }
+
+/// Sixth case of the 1e7-case run: the state refinement stopped at 9e-12
+/// while it dropped singular values below 1e-13 of the largest; it now
+/// reaches rounding level.
+#[test]
+fn regression_refinement_uses_the_near_null_direction() {
+    let w = Vector3::new(-1.292731195660577, -0.9942032956976216, 0.22195849750983582);
+    let z = Vector3::new(1.7453070280969811, 1.3422696572978239, -0.29966600069287774);
+    let s = solve(&w, &z, 1.5).unwrap();
+    let v = verify::verify(&s);
+    assert!(v.check().is_ok() && v.start_error < 1e-13, "{v:?}");
+}

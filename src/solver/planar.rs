@@ -473,8 +473,9 @@ fn newton_kappa(g_d: C64, start: Shape) -> Converged {
 /// `z + v A(P) = 0`, `w - |v| v B(P) = 0` (scaled problem), whose residuals
 /// carry no cancellation. The Jacobian is nearly singular along the collapsed
 /// set (moving `P` along it hardly changes the motion), so the steps are
-/// minimum-norm (truncated SVD): they fix `T` and leave the undetermined
-/// direction alone. Returns `v`, `P`, `A`, `B` and the remaining error in
+/// minimum-norm least squares (SVD, singular values below 1e-16 of the
+/// largest dropped) with a line search: the near-null direction is used only
+/// as far as it lowers the residual. Returns `v`, `P`, `A`, `B` and the remaining error in
 /// the measure of [`crate::verify::Verification::start_error`].
 pub(crate) fn refine_on_state(
     w: V2,
@@ -527,7 +528,7 @@ pub(crate) fn refine_on_state(
         let Some(svd) = jac.try_svd(true, true, f64::EPSILON, 200) else {
             break;
         };
-        let Ok(step) = svd.solve(&(-r), 1e-13 * svd.singular_values.max()) else {
+        let Ok(step) = svd.solve(&(-r), 1e-16 * svd.singular_values.max()) else {
             break;
         };
         let mut lambda = 1.0;
