@@ -47,7 +47,9 @@ pub const STATE_RESIDUAL: f64 = 1e-11;
 pub const CONTROL_NORM: f64 = 1e-12;
 
 /// Contract checked by [`crate::verify`]: the Hamiltonian `H(0)` and the
-/// transversality condition `1 - rbar |h(T)|` (paper eq. (17)), dimensionless.
+/// transversality condition `1 - rbar |h(T)|` (paper eq. (17)), relative to
+/// the size of the costate terms they are differences of
+/// ([`crate::verify::Verification::hamiltonian_scale`]).
 pub const TRANSVERSALITY: f64 = 1e-9;
 
 /// Contract checked by [`crate::verify`]: slack allowed on the lower and upper
@@ -66,12 +68,6 @@ pub const CONDITIONING_FACTOR: f64 = 4.0;
 /// direction must be below `pi` by at least this (radians). Zero admits the
 /// bang-bang limit, which turns by exactly `pi`.
 pub const TURN_SLACK: f64 = 0.0;
-
-/// Two vectors are treated as colinear (the 1-D bang-bang case) only when the
-/// accurately computed perpendicular part of the velocity is exactly zero or
-/// below this fraction of the smallest normal number times the magnitudes;
-/// near-colinear data (angles down to 1e-300) goes to the planar solver.
-pub const COLINEAR_ABS: f64 = f64::MIN_POSITIVE;
 
 /// A planar solve has converged when its shape residual is below
 /// [`SHAPE_RESIDUAL`] or below this multiple of the residual's rounding level
