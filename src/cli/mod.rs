@@ -80,7 +80,7 @@ pub enum CliError {
     /// The input file could not be opened or read.
     #[error("cannot read {path}: {source}")]
     Read {
-        /// The path (or "<stdin>").
+        /// The path (or `<stdin>`).
         path: String,
         /// The I/O error.
         source: std::io::Error,
