@@ -234,11 +234,6 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
     let transversality = 1.0 - rbar * ht.norm();
     let u0 = law.e + law.p * tf;
     let turn = (law.e.perp(&u0)).atan2(law.e.dot(&u0)).abs();
-    let turn = if bang_bang && matches!(sol.case, Case::BangBang(b) if b.s1 < b.t_final) {
-        PI
-    } else {
-        turn
-    };
     Verification {
         start_error,
         end_error,
