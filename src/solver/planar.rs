@@ -212,7 +212,7 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
         if lin.norm_sqr() < 0.0625 {
             (lin, true)
         } else {
-            (C64::new(0.5 * q.norm_sqr().ln(), q.im.atan2(q.re)), false)
+            (log_ratio(q), false)
         }
     };
     let norm = |r: C64| r.norm_sqr().sqrt();
@@ -225,14 +225,9 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
         it += 1;
         // dR = dG / G_d (linear form) or dG / G (logarithmic form).
         let scale = if linear { inv_gd } else { 1.0 / ev.g };
-        let c0 = ev.dg[0] * scale;
-        let c1 = ev.dg[1] * scale;
-        let det = c0.re * c1.im - c1.re * c0.im;
-        if !(det.is_finite() && det != 0.0) {
+        let Some((sx, se)) = shape_step(ev.dg[0] * scale, ev.dg[1] * scale, r) else {
             break;
-        }
-        let sx = -(c1.im * r.re - c1.re * r.im) / det;
-        let se = -(-c0.im * r.re + c0.re * r.im) / det;
+        };
         // Near bang-bang (the costate line passing close to the origin) the
         // moments curve sharply in P, so the first-order correction is not enough.
         let regular = ev.p[1] * ev.p[1] > 1e-6 * (ev.p[0] * ev.p[0] + ev.p[1] * ev.p[1]);
@@ -333,17 +328,31 @@ fn noise(ev: &Eval, shape: Shape, gd_norm: f64) -> f64 {
 /// One Newton step from `shape` (no line search), for building the table.
 pub(crate) fn newton_step(g_d: C64, shape: Shape) -> Option<Shape> {
     let ev = eval(shape);
-    let c0 = ev.dg[0] / ev.g;
-    let c1 = ev.dg[1] / ev.g;
-    let q = ev.g / g_d;
-    let r = C64::new(0.5 * q.norm_sqr().ln(), q.im.atan2(q.re));
-    let det = c0.re * c1.im - c1.re * c0.im;
-    let sx = -(c1.im * r.re - c1.re * r.im) / det;
-    let se = -(-c0.im * r.re + c0.re * r.im) / det;
+    let (sx, se) = shape_step(ev.dg[0] / ev.g, ev.dg[1] / ev.g, log_ratio(ev.g / g_d))?;
     (sx.is_finite() && se.is_finite()).then_some(Shape {
         xi: shape.xi + sx,
         eta: shape.eta + se,
     })
+}
+
+/// `log q` as `(ln|q|, arg q)`: the logarithmic shape residual for `q = G / G_d`.
+#[inline]
+fn log_ratio(q: C64) -> C64 {
+    C64::new(0.5 * q.norm_sqr().ln(), q.im.atan2(q.re))
+}
+
+/// The Newton step `(d xi, d eta)` solving `c0 d xi + c1 d eta = -r` (complex
+/// columns `c0`, `c1`: the residual's derivatives), or `None` when singular.
+#[inline]
+fn shape_step(c0: C64, c1: C64, r: C64) -> Option<(f64, f64)> {
+    let det = c0.re * c1.im - c1.re * c0.im;
+    if !(det.is_finite() && det != 0.0) {
+        return None;
+    }
+    Some((
+        -(c1.im * r.re - c1.re * r.im) / det,
+        -(-c0.im * r.re + c0.re * r.im) / det,
+    ))
 }
 
 /// Solves the shape equations with the tabulated start.
@@ -461,7 +470,7 @@ fn newton_kappa(g_d: C64, start: Shape) -> Converged {
         p: ev.p,
         a: ev.moments.a,
         b: ev.moments.b,
-        residual: (C64::new(0.5 * q.norm_sqr().ln(), q.im.atan2(q.re))).norm(),
+        residual: log_ratio(q).norm(),
         iterations: it,
         converged: false,
     }

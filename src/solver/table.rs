@@ -152,11 +152,10 @@ pub(crate) fn pole_start(g: Complex<f64>) -> Option<Shape> {
 /// Newton start from the edge chart, for data near the switching surface
 /// whose `kappa` lies on the edge; `None` elsewhere.
 pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
-    let gn2 = g.norm_sqr();
-    if !(gn2 < 0.0025) {
+    let gn = g.norm_sqr().sqrt();
+    if !(gn < crate::tolerances::NEAR_SWITCHING_SURFACE) {
         return None;
     }
-    let gn = gn2.sqrt();
     let kappa = g.re / (gn * gn);
     let e = edge();
     let last = e.kappa.len() - 1;
