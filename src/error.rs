@@ -73,3 +73,196 @@ impl SolveError {
         }
     }
 }
+
+/// Errors from loading a robot model and from its kinematics
+/// ([`crate::robot`]).
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum RobotError {
+    /// The URDF file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The URDF is not well-formed XML or does not follow the URDF schema.
+    #[error("malformed URDF {path}: {message}")]
+    Parse {
+        /// The file (`<string>` when parsed from memory).
+        path: std::path::PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// A link name is not in the model (named by a joint or requested).
+    #[error("unknown link `{link}` ({context})")]
+    UnknownLink {
+        /// The name that was not found.
+        link: String,
+        /// Where it was named.
+        context: String,
+    },
+    /// Two links or two joints share a name.
+    #[error("duplicate {kind} name `{name}`")]
+    DuplicateName {
+        /// `"link"` or `"joint"`.
+        kind: &'static str,
+        /// The repeated name.
+        name: String,
+    },
+    /// A link has two parent joints.
+    #[error(
+        "link `{link}` has two parent joints (`{first}` and `{second}`): the model is not a tree"
+    )]
+    TwoParents {
+        /// The child link.
+        link: String,
+        /// The first parent joint.
+        first: String,
+        /// The second parent joint.
+        second: String,
+    },
+    /// The joints form a cycle (no root, or links not connected to the root).
+    #[error("the joints form a cycle through link `{link}`")]
+    Cycle {
+        /// A link on the cycle.
+        link: String,
+    },
+    /// More than one link has no parent, so the model is not one tree.
+    #[error("the model has {} root links ({}): it must be one tree", roots.len(), roots.join(", "))]
+    MultipleRoots {
+        /// The links without a parent.
+        roots: Vec<String>,
+    },
+    /// A joint on the chain has a type the kinematics does not handle
+    /// (floating, planar, spherical, or a mimic joint).
+    #[error("joint `{joint}` has unsupported type {kind}")]
+    UnsupportedJoint {
+        /// The joint.
+        joint: String,
+        /// Its type as written in the URDF.
+        kind: String,
+    },
+    /// A joint's numbers are invalid (non-finite origin, zero axis,
+    /// `lower > upper`, non-positive velocity limit, ...).
+    #[error("joint `{joint}`: invalid {field} {value}")]
+    InvalidJoint {
+        /// The joint.
+        joint: String,
+        /// What is wrong, e.g. `"velocity limit"`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A collision shape's size is not positive and finite.
+    #[error("link `{link}`: invalid collision geometry ({field} = {value})")]
+    InvalidGeometry {
+        /// The link.
+        link: String,
+        /// The offending field.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A mesh file named by the URDF does not exist.
+    #[error("link `{link}`: mesh `{filename}` not found (looked for {})", tried.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "))]
+    MissingMesh {
+        /// The link.
+        link: String,
+        /// The file name as written in the URDF.
+        filename: String,
+        /// Every path that was tried.
+        tried: Vec<std::path::PathBuf>,
+    },
+    /// The requested base link is not an ancestor of the tip link.
+    #[error("link `{base}` is not an ancestor of `{tip}`: no serial chain from base to tip")]
+    NotAChain {
+        /// The base link.
+        base: String,
+        /// The tip link.
+        tip: String,
+    },
+    /// The model has no single deepest leaf to use as the default tip.
+    #[error("no default tip link: the leaves {} are equally deep; name one with --tip", leaves.join(", "))]
+    AmbiguousTip {
+        /// The candidate leaves.
+        leaves: Vec<String>,
+    },
+    /// A joint vector has the wrong length.
+    #[error("{field} has {got} values but the chain has {expected} joints")]
+    JointCount {
+        /// The argument, e.g. `"q"`.
+        field: &'static str,
+        /// Its length.
+        got: usize,
+        /// The chain's number of joints.
+        expected: usize,
+    },
+    /// A number in the input is NaN or infinite, or a parameter is out of
+    /// its range.
+    #[error("{field}[{index}] is invalid: {value}")]
+    InvalidValue {
+        /// The argument.
+        field: &'static str,
+        /// Index of the offending component (0 for a scalar).
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// The plan does not start at the tip's position for `q0`.
+    #[error("the plan starts {distance:e} m away from the tip's position at q0")]
+    StartMismatch {
+        /// Distance between the plan's start and FK(q0).
+        distance: f64,
+    },
+    /// Inverse kinematics lost the Cartesian path (a singularity, or the path
+    /// leaves the reachable set or the joint ranges).
+    #[error("joint tracking lost at t = {t} s: position error {position_error:e} m, orientation error {orientation_error:e} rad")]
+    TrackingLost {
+        /// Time of the sample that failed.
+        t: f64,
+        /// Position error left at that sample.
+        position_error: f64,
+        /// Orientation error left at that sample.
+        orientation_error: f64,
+    },
+    /// The Cartesian solve failed.
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    /// No acceleration bound makes the move respect the joint limits.
+    #[error("no rbar in [{lowest:e}, ...] keeps the move within the joint limits: {violation}")]
+    NoFeasibleRbar {
+        /// The smallest bound tried.
+        lowest: f64,
+        /// The violation at that bound.
+        violation: String,
+    },
+}
+
+impl RobotError {
+    /// A short machine-readable name of the error kind, used in JSON records.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            RobotError::Io { .. } => "io",
+            RobotError::Parse { .. } => "parse",
+            RobotError::UnknownLink { .. } => "unknown_link",
+            RobotError::DuplicateName { .. } => "duplicate_name",
+            RobotError::TwoParents { .. } => "two_parents",
+            RobotError::Cycle { .. } => "cycle",
+            RobotError::MultipleRoots { .. } => "multiple_roots",
+            RobotError::UnsupportedJoint { .. } => "unsupported_joint",
+            RobotError::InvalidJoint { .. } => "invalid_joint",
+            RobotError::InvalidGeometry { .. } => "invalid_geometry",
+            RobotError::MissingMesh { .. } => "missing_mesh",
+            RobotError::NotAChain { .. } => "not_a_chain",
+            RobotError::AmbiguousTip { .. } => "ambiguous_tip",
+            RobotError::JointCount { .. } => "joint_count",
+            RobotError::InvalidValue { .. } => "invalid_value",
+            RobotError::StartMismatch { .. } => "start_mismatch",
+            RobotError::TrackingLost { .. } => "tracking_lost",
+            RobotError::Solve(e) => e.kind(),
+            RobotError::NoFeasibleRbar { .. } => "no_feasible_rbar",
+        }
+    }
+}

@@ -28,12 +28,13 @@ pub mod error;
 pub mod format;
 pub mod plane;
 pub mod rng;
+pub mod robot;
 pub mod solver;
 pub mod tolerances;
 pub mod verify;
 
 pub use dynamic::{solve_slice, AnySolution};
-pub use error::{InputError, SolveError};
+pub use error::{InputError, RobotError, SolveError};
 pub use solver::{solve, warm_up, Case, Solution, State, TangentLaw};
 
 /// Largest dimension accepted by the slice entry point [`solve_slice`].

@@ -74,3 +74,34 @@ pub const TURN_SLACK: f64 = 0.0;
 /// (estimated from the moments; large near the switching surface, where
 /// `J + sqrt 2` cancels, and near `w0 = 0`, where `|B|` is small).
 pub const SHAPE_NOISE_FACTOR: f64 = 64.0;
+
+// ---- Robot kinematics ([`crate::robot`]) ----
+
+/// Inverse kinematics has converged when the tip is within this distance (m)
+/// of the target position.
+pub const IK_POSITION: f64 = 1e-10;
+
+/// Inverse kinematics has converged when the tip's orientation is within
+/// this angle (rad) of the target orientation (pose targets only).
+pub const IK_ORIENTATION: f64 = 1e-9;
+
+/// A joint trajectory tracks its Cartesian plan when every sample's tip is
+/// within this distance (m) of the planned position; otherwise the
+/// conversion stops with `TrackingLost`.
+pub const TRACKING_POSITION: f64 = 1e-9;
+
+/// Orientation counterpart of [`TRACKING_POSITION`] (rad).
+pub const TRACKING_ORIENTATION: f64 = 1e-8;
+
+/// Newton iterations per sample when a joint trajectory follows its plan
+/// (one is nearly always enough: the prediction from the previous sample is
+/// off by `O(dt^3)`).
+pub const TRACKING_ITERATIONS: usize = 8;
+
+/// A plan starts at the robot's tip when FK(q0) is within this distance (m)
+/// of the plan's first position.
+pub const START_MATCH: f64 = 1e-9;
+
+/// Relative width of the final bracket when searching the largest `rbar`
+/// that keeps a move within the joint limits.
+pub const RBAR_BRACKET: f64 = 1e-3;

@@ -1,0 +1,376 @@
+//! Reading a URDF into a checked [`Robot`].
+//!
+//! Parsing is urdf-rs's; everything it leaves open is checked here: names
+//! are unique, every joint names existing links, the links form one tree,
+//! numbers are finite, limits are ordered and positive, shapes have positive
+//! sizes, and every mesh file exists.
+//!
+//! Mesh paths are resolved without ROS (urdf-rs's `expand_package_path`
+//! shells out to `rospack` and panics without it):
+//! * `file://PATH` and plain paths: relative to the URDF's directory;
+//! * `package://NAME/REST`: `DIR/REST` if [`LoadOptions::packages`] maps
+//!   `NAME` to `DIR`; otherwise `A/NAME/REST` for the URDF's directory and
+//!   each of its ancestors `A`, then `URDF_DIR/REST` and `URDF_DIR/../REST`.
+//!   The first that exists wins.
+
+use super::{Collision, Joint, JointKind, Limits, Link, Robot, Shape};
+use crate::error::RobotError;
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// Options for loading a model.
+#[derive(Debug, Clone)]
+pub struct LoadOptions {
+    /// Directories of ROS packages, by package name, for `package://` paths.
+    pub packages: Vec<(String, PathBuf)>,
+    /// Check that every mesh file exists (default `true`).
+    pub check_meshes: bool,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions {
+            packages: Vec::new(),
+            check_meshes: true,
+        }
+    }
+}
+
+/// Reads `path` and builds the model.
+pub fn from_file(path: &Path, options: &LoadOptions) -> Result<Robot, RobotError> {
+    let text = std::fs::read_to_string(path).map_err(|source| RobotError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let dir = path.parent().unwrap_or_else(|| Path::new("."));
+    from_str(&text, dir, Some(path), options)
+}
+
+/// Parses `text`; `base_dir` is where relative mesh paths start.
+pub fn from_str(
+    text: &str,
+    base_dir: &Path,
+    source: Option<&Path>,
+    options: &LoadOptions,
+) -> Result<Robot, RobotError> {
+    let shown = source.map_or_else(|| PathBuf::from("<string>"), Path::to_path_buf);
+    let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse {
+        path: shown.clone(),
+        message: one_line(&e.to_string()),
+    })?;
+
+    let mut link_index = HashMap::new();
+    let mut links = Vec::with_capacity(urdf.links.len());
+    for l in &urdf.links {
+        if link_index.insert(l.name.clone(), links.len()).is_some() {
+            return Err(RobotError::DuplicateName {
+                kind: "link",
+                name: l.name.clone(),
+            });
+        }
+        let collisions = l
+            .collision
+            .iter()
+            .map(|c| collision(&l.name, c, base_dir, options))
+            .collect::<Result<Vec<_>, _>>()?;
+        links.push(Link {
+            name: l.name.clone(),
+            collisions,
+        });
+    }
+    if links.is_empty() {
+        return Err(RobotError::Parse {
+            path: shown,
+            message: "the model has no links".into(),
+        });
+    }
+
+    let mut joint_names = HashMap::new();
+    let mut joints = Vec::with_capacity(urdf.joints.len());
+    let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
+    for j in &urdf.joints {
+        if joint_names.insert(j.name.clone(), joints.len()).is_some() {
+            return Err(RobotError::DuplicateName {
+                kind: "joint",
+                name: j.name.clone(),
+            });
+        }
+        let find = |name: &str, role: &str| {
+            link_index
+                .get(name)
+                .copied()
+                .ok_or_else(|| RobotError::UnknownLink {
+                    link: name.to_string(),
+                    context: format!("{role} of joint `{}`", j.name),
+                })
+        };
+        let parent = find(&j.parent.link, "parent")?;
+        let child = find(&j.child.link, "child")?;
+        if let Some(first) = parent_joint[child] {
+            return Err(RobotError::TwoParents {
+                link: links[child].name.clone(),
+                first: urdf.joints[first].name.clone(),
+                second: j.name.clone(),
+            });
+        }
+        parent_joint[child] = Some(joints.len());
+        joints.push(joint(j, parent, child)?);
+    }
+
+    // One root, and every link reachable from it (else a cycle).
+    let roots: Vec<usize> = (0..links.len())
+        .filter(|&l| parent_joint[l].is_none())
+        .collect();
+    let root = match roots.as_slice() {
+        [] => {
+            return Err(RobotError::Cycle {
+                link: links[0].name.clone(),
+            })
+        }
+        [r] => *r,
+        _ => {
+            return Err(RobotError::MultipleRoots {
+                roots: roots.iter().map(|&l| links[l].name.clone()).collect(),
+            })
+        }
+    };
+    for start in 0..links.len() {
+        let mut l = start;
+        let mut steps = 0;
+        while let Some(j) = parent_joint[l] {
+            l = joints[j].parent;
+            steps += 1;
+            if steps > links.len() {
+                return Err(RobotError::Cycle {
+                    link: links[start].name.clone(),
+                });
+            }
+        }
+    }
+
+    Ok(Robot {
+        name: urdf.name,
+        links,
+        joints,
+        root,
+        parent_joint,
+        source: source.map(Path::to_path_buf),
+        link_index,
+    })
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+fn pose(p: &urdf_rs::Pose) -> Option<Isometry3<f64>> {
+    let all = p.xyz.iter().chain(p.rpy.iter());
+    if all.clone().any(|v| !v.is_finite()) {
+        return None;
+    }
+    Some(Isometry3::from_parts(
+        Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
+        UnitQuaternion::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]),
+    ))
+}
+
+fn first_bad(p: &urdf_rs::Pose) -> f64 {
+    p.xyz
+        .iter()
+        .chain(p.rpy.iter())
+        .copied()
+        .find(|v| !v.is_finite())
+        .unwrap_or(f64::NAN)
+}
+
+fn joint(j: &urdf_rs::Joint, parent: usize, child: usize) -> Result<Joint, RobotError> {
+    let bad = |field: &'static str, value: f64| RobotError::InvalidJoint {
+        joint: j.name.clone(),
+        field,
+        value,
+    };
+    let kind = match j.joint_type {
+        urdf_rs::JointType::Revolute => JointKind::Revolute,
+        urdf_rs::JointType::Continuous => JointKind::Continuous,
+        urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+        urdf_rs::JointType::Fixed => JointKind::Fixed,
+        urdf_rs::JointType::Floating => JointKind::Floating,
+        urdf_rs::JointType::Planar => JointKind::Planar,
+        urdf_rs::JointType::Spherical => JointKind::Spherical,
+    };
+    let origin = pose(&j.origin).ok_or_else(|| bad("origin", first_bad(&j.origin)))?;
+    let moving = matches!(
+        kind,
+        JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic
+    );
+    let a = Vector3::from(j.axis.xyz.0);
+    let axis = if moving {
+        if let Some(v) = a.iter().copied().find(|v| !v.is_finite()) {
+            return Err(bad("axis", v));
+        }
+        let n = a.norm();
+        if !(n > 0.0) {
+            return Err(bad("axis length", n));
+        }
+        Unit::new_normalize(a)
+    } else {
+        Vector3::z_axis()
+    };
+    let l = &j.limit;
+    let limits = match kind {
+        JointKind::Revolute | JointKind::Prismatic => {
+            if l.lower.is_nan() {
+                return Err(bad("lower limit", l.lower));
+            }
+            if l.upper.is_nan() {
+                return Err(bad("upper limit", l.upper));
+            }
+            if !(l.lower <= l.upper) {
+                return Err(bad("range (lower > upper), lower", l.lower));
+            }
+            Limits {
+                lower: l.lower,
+                upper: l.upper,
+                velocity: positive(l.velocity).ok_or_else(|| bad("velocity limit", l.velocity))?,
+                acceleration: positive(l.acceleration)
+                    .ok_or_else(|| bad("acceleration limit", l.acceleration))?,
+                jerk: positive(l.jerk).ok_or_else(|| bad("jerk limit", l.jerk))?,
+                effort: nonnegative(l.effort).ok_or_else(|| bad("effort limit", l.effort))?,
+            }
+        }
+        _ => {
+            // No position limits; a missing <limit> leaves velocity 0, which
+            // the URDF spec reads as "not given" for these joint types.
+            let or_inf = |v: f64| if v == 0.0 { f64::INFINITY } else { v };
+            Limits {
+                lower: f64::NEG_INFINITY,
+                upper: f64::INFINITY,
+                velocity: positive(or_inf(l.velocity))
+                    .ok_or_else(|| bad("velocity limit", l.velocity))?,
+                acceleration: positive(l.acceleration)
+                    .ok_or_else(|| bad("acceleration limit", l.acceleration))?,
+                jerk: positive(l.jerk).ok_or_else(|| bad("jerk limit", l.jerk))?,
+                effort: nonnegative(l.effort).ok_or_else(|| bad("effort limit", l.effort))?,
+            }
+        }
+    };
+    Ok(Joint {
+        name: j.name.clone(),
+        kind,
+        parent,
+        child,
+        origin,
+        axis,
+        limits,
+        mimic: j.mimic.as_ref().map(|m| m.joint.clone()),
+    })
+}
+
+/// `v` if it is positive (infinity allowed), else `None`.
+fn positive(v: f64) -> Option<f64> {
+    (v > 0.0).then_some(v)
+}
+
+/// `v` if it is non-negative (infinity allowed), else `None`.
+fn nonnegative(v: f64) -> Option<f64> {
+    (v >= 0.0).then_some(v)
+}
+
+fn collision(
+    link: &str,
+    c: &urdf_rs::Collision,
+    base_dir: &Path,
+    options: &LoadOptions,
+) -> Result<Collision, RobotError> {
+    let bad = |field: &'static str, value: f64| RobotError::InvalidGeometry {
+        link: link.to_string(),
+        field,
+        value,
+    };
+    let size = |field: &'static str, v: f64| {
+        if v > 0.0 && v.is_finite() {
+            Ok(v)
+        } else {
+            Err(bad(field, v))
+        }
+    };
+    let origin = pose(&c.origin).ok_or_else(|| bad("origin", first_bad(&c.origin)))?;
+    let shape = match &c.geometry {
+        urdf_rs::Geometry::Box { size: s } => Shape::Box {
+            size: Vector3::new(
+                size("box size", s[0])?,
+                size("box size", s[1])?,
+                size("box size", s[2])?,
+            ),
+        },
+        urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+            radius: size("radius", *radius)?,
+            length: size("length", *length)?,
+        },
+        urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
+            radius: size("radius", *radius)?,
+            length: size("length", *length)?,
+        },
+        urdf_rs::Geometry::Sphere { radius } => Shape::Sphere {
+            radius: size("radius", *radius)?,
+        },
+        urdf_rs::Geometry::Mesh { filename, scale } => {
+            let s = scale.map_or([1.0; 3], |s| s.0);
+            let scale = Vector3::new(
+                size("mesh scale", s[0])?,
+                size("mesh scale", s[1])?,
+                size("mesh scale", s[2])?,
+            );
+            let path = resolve_mesh(filename, base_dir, options);
+            let path = match path {
+                Ok(p) => p,
+                Err(tried) if options.check_meshes => {
+                    return Err(RobotError::MissingMesh {
+                        link: link.to_string(),
+                        filename: filename.clone(),
+                        tried,
+                    })
+                }
+                Err(tried) => tried.into_iter().next().unwrap_or_default(),
+            };
+            Shape::Mesh { path, scale }
+        }
+    };
+    Ok(Collision { origin, shape })
+}
+
+/// Resolves a URDF mesh file name to an existing path; on failure returns
+/// every candidate that was tried.
+pub fn resolve_mesh(
+    filename: &str,
+    base_dir: &Path,
+    options: &LoadOptions,
+) -> Result<PathBuf, Vec<PathBuf>> {
+    let mut tried = Vec::new();
+    if let Some(rest) = filename.strip_prefix("package://") {
+        let (name, rel) = rest.split_once('/').unwrap_or((rest, ""));
+        for (pkg, dir) in &options.packages {
+            if pkg == name {
+                tried.push(dir.join(rel));
+            }
+        }
+        for a in base_dir.ancestors() {
+            tried.push(a.join(name).join(rel));
+        }
+        tried.push(base_dir.join(rel));
+        tried.push(base_dir.join("..").join(rel));
+    } else if let Some(p) = filename.strip_prefix("file://") {
+        tried.push(base_dir.join(p));
+    } else if filename.contains("://") {
+        // http(s) and other schemes: nothing to look for locally.
+        tried.push(PathBuf::from(filename));
+        return Err(tried);
+    } else {
+        tried.push(base_dir.join(filename));
+    }
+    match tried.iter().find(|p| p.is_file()) {
+        Some(p) => Ok(p.clone()),
+        None => Err(tried),
+    }
+}

@@ -1,0 +1,462 @@
+//! From a Cartesian plan of the tip to a joint trajectory, and the joint
+//! limit check.
+//!
+//! [`follow`] samples the plan (a [`Solution`] of the point-mass problem,
+//! positions relative to the goal) at a fixed rate and, at each sample,
+//! solves for the joints by Newton's method started from a second-order
+//! prediction of the previous sample (`q + q' dt + q'' dt^2 / 2`), which is
+//! off by `O(dt^3)`, so one step nearly always reaches the tolerance. Joint
+//! velocities and accelerations are exact derivatives of the resolved
+//! motion, not finite differences:
+//! `q' = J^T y` with `J J^T y = x'` (the minimum-norm rates, which for a
+//! square Jacobian are `J^{-1} x'`), and
+//! `q'' = J'^T y + J^T (J J^T)^{-1} (x'' - J' q' - J J'^T y)`, its time
+//! derivative, with `J'` from [`Kinematics::jacobian_rate_into`].
+//!
+//! The orientation is held, free, or turned to a goal orientation about a
+//! fixed axis by a rest-to-rest law `s(t)` over the plan's duration `T`
+//! (`s = 2 (t/T)^2` to `T/2`, then `1 - 2 (1 - t/T)^2`): its angular
+//! acceleration is bounded and it starts and ends at rest, like the plan.
+
+use super::chain::{Chain, Kinematics, TaskRows};
+use super::ik::{damped_solve, errors, Target};
+use crate::error::RobotError;
+use crate::solver::Solution;
+use crate::tolerances;
+use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector6};
+
+/// How the tip's orientation moves along a plan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Orientation {
+    /// Held at the orientation of `q0`.
+    Hold,
+    /// Turned from the orientation of `q0` to this one (base frame).
+    Slerp(UnitQuaternion<f64>),
+    /// Not constrained: only the position is tracked.
+    Free,
+}
+
+/// Sampled joint positions, velocities and accelerations (row-major: sample
+/// `i`, joint `j` is at `i * dof + j`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointTrajectory {
+    /// Joint names, base to tip.
+    pub joint_names: Vec<String>,
+    /// Sample times (s).
+    pub times: Vec<f64>,
+    /// Joint positions.
+    pub q: Vec<f64>,
+    /// Joint velocities.
+    pub qd: Vec<f64>,
+    /// Joint accelerations.
+    pub qdd: Vec<f64>,
+    /// Largest distance between the tip and the plan over the samples (m).
+    pub max_position_error: f64,
+    /// Largest orientation error over the samples (rad).
+    pub max_orientation_error: f64,
+}
+
+/// Which joint limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LimitKind {
+    /// Position range.
+    Position,
+    /// Speed.
+    Velocity,
+    /// Acceleration.
+    Acceleration,
+}
+
+impl LimitKind {
+    /// `"position"`, `"velocity"` or `"acceleration"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LimitKind::Position => "position",
+            LimitKind::Velocity => "velocity",
+            LimitKind::Acceleration => "acceleration",
+        }
+    }
+}
+
+/// A joint value at or beyond its limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Violation {
+    /// Time (s).
+    pub t: f64,
+    /// Joint index.
+    pub joint: usize,
+    /// Joint name.
+    pub name: String,
+    /// Which limit.
+    pub kind: LimitKind,
+    /// The value.
+    pub value: f64,
+    /// The limit it reached (the nearer bound for positions).
+    pub limit: f64,
+}
+
+impl std::fmt::Display for Violation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "joint {} {} {} beyond limit {} at t = {} s",
+            self.name,
+            self.kind.name(),
+            self.value,
+            self.limit,
+            self.t
+        )
+    }
+}
+
+/// The result of [`JointTrajectory::check_limits`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimitReport {
+    /// The earliest violation (ties: the lowest joint, then position before
+    /// velocity before acceleration), or `None` when every limit holds.
+    pub first_violation: Option<Violation>,
+    /// The sample where a velocity or acceleration came closest to its limit
+    /// (largest `|value| / limit`), with that ratio; `None` if no such limit
+    /// is finite.
+    pub peak: Option<(Violation, f64)>,
+}
+
+impl LimitReport {
+    /// `true` when every limit holds.
+    pub fn ok(&self) -> bool {
+        self.first_violation.is_none()
+    }
+}
+
+impl JointTrajectory {
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.joint_names.len()
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    /// `true` if there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    /// Joint positions of sample `i`.
+    pub fn q_at(&self, i: usize) -> &[f64] {
+        &self.q[i * self.dof()..(i + 1) * self.dof()]
+    }
+
+    /// Joint velocities of sample `i`.
+    pub fn qd_at(&self, i: usize) -> &[f64] {
+        &self.qd[i * self.dof()..(i + 1) * self.dof()]
+    }
+
+    /// Joint accelerations of sample `i`.
+    pub fn qdd_at(&self, i: usize) -> &[f64] {
+        &self.qdd[i * self.dof()..(i + 1) * self.dof()]
+    }
+
+    /// Checks every sample against the chain's position, velocity and
+    /// acceleration limits (infinite limits never bind).
+    pub fn check_limits(&self, chain: &Chain) -> LimitReport {
+        let n = self.dof();
+        let mut first: Option<Violation> = None;
+        let mut peak: Option<(Violation, f64)> = None;
+        for (i, &t) in self.times.iter().enumerate() {
+            for (j, joint) in chain.joints().iter().enumerate() {
+                let l = &joint.limits;
+                let at = i * n + j;
+                let make = |kind, value, limit| Violation {
+                    t,
+                    joint: j,
+                    name: joint.name.clone(),
+                    kind,
+                    value,
+                    limit,
+                };
+                let q = self.q[at];
+                let pos = if q < l.lower {
+                    Some(make(LimitKind::Position, q, l.lower))
+                } else if q > l.upper {
+                    Some(make(LimitKind::Position, q, l.upper))
+                } else {
+                    None
+                };
+                let rates = [
+                    (LimitKind::Velocity, self.qd[at], l.velocity),
+                    (LimitKind::Acceleration, self.qdd[at], l.acceleration),
+                ];
+                let mut found = pos;
+                for (kind, v, lim) in rates {
+                    if lim.is_finite() {
+                        let ratio = v.abs() / lim;
+                        if peak.as_ref().is_none_or(|(_, r)| ratio > *r) {
+                            peak = Some((make(kind, v, lim), ratio));
+                        }
+                        if found.is_none() && v.abs() > lim {
+                            found = Some(make(kind, v, lim));
+                        }
+                    }
+                }
+                if first.is_none() {
+                    first = found;
+                }
+            }
+        }
+        LimitReport {
+            first_violation: first,
+            peak,
+        }
+    }
+
+    /// Writes the samples as CSV: `t,q_0..,qd_0..,qdd_0..` with a header.
+    pub fn write_csv(&self, mut w: impl std::io::Write) -> std::io::Result<()> {
+        let mut header = vec!["t".to_string()];
+        for prefix in ["q", "qd", "qdd"] {
+            header.extend(self.joint_names.iter().map(|n| format!("{prefix}:{n}")));
+        }
+        writeln!(w, "{}", header.join(","))?;
+        for i in 0..self.len() {
+            write!(w, "{}", self.times[i])?;
+            for v in self
+                .q_at(i)
+                .iter()
+                .chain(self.qd_at(i))
+                .chain(self.qdd_at(i))
+            {
+                write!(w, ",{v}")?;
+            }
+            writeln!(w)?;
+        }
+        Ok(())
+    }
+}
+
+/// The orientation law: rotation, angular velocity and acceleration (base
+/// frame) at `t` of a plan lasting `tf`.
+#[derive(Debug, Clone, Copy)]
+struct Turn {
+    start: Rotation3<f64>,
+    /// Rotation vector from the start to the goal orientation.
+    total: Vector3<f64>,
+}
+
+impl Turn {
+    fn at(&self, t: f64, tf: f64) -> (Rotation3<f64>, Vector3<f64>, Vector3<f64>) {
+        let (s, ds, dds) = if tf > 0.0 {
+            let tau = (t / tf).clamp(0.0, 1.0);
+            if tau <= 0.5 {
+                (2.0 * tau * tau, 4.0 * tau / tf, 4.0 / (tf * tf))
+            } else {
+                let u = 1.0 - tau;
+                (1.0 - 2.0 * u * u, 4.0 * u / tf, -4.0 / (tf * tf))
+            }
+        } else {
+            (1.0, 0.0, 0.0)
+        };
+        (
+            Rotation3::new(self.total * s) * self.start,
+            self.total * ds,
+            self.total * dds,
+        )
+    }
+}
+
+/// Scratch for one sample's resolved rates.
+struct Resolver {
+    k: Kinematics,
+    rate_cols: Vec<(Vector3<f64>, Vector3<f64>)>,
+    u: Vec<f64>,
+    tmp: Vec<f64>,
+}
+
+impl Resolver {
+    /// `(J J^T + mu I)^{-1} r` with `mu = 0` unless `J J^T` is singular in
+    /// floating point, then the smallest damping that factors.
+    fn solve(&self, a: &nalgebra::Matrix6<f64>, r: &Vector6<f64>) -> Vector6<f64> {
+        let mut mu = 0.0;
+        let scale = a.trace().max(f64::MIN_POSITIVE);
+        loop {
+            if let Some(y) = damped_solve(a, r, mu) {
+                return y;
+            }
+            mu = if mu == 0.0 { 1e-14 * scale } else { mu * 10.0 };
+        }
+    }
+
+    /// Joint rates and accelerations for tip twist `xd` and its rate `xdd`
+    /// at the configuration in `self.k`.
+    fn rates(
+        &mut self,
+        rows: TaskRows,
+        xd: &Vector6<f64>,
+        xdd: &Vector6<f64>,
+        qd: &mut [f64],
+        qdd: &mut [f64],
+    ) {
+        let a = self.k.jjt(rows);
+        let y = self.solve(&a, &mask(rows, *xd));
+        self.k.jt_mul(rows, &y, qd);
+        self.k.jacobian_rate_into(qd, &mut self.rate_cols);
+        // u = J'^T y; bias = J' q'.
+        let yv = y.fixed_rows::<3>(0);
+        let yw = y.fixed_rows::<3>(3);
+        let mut bias = Vector6::zeros();
+        for (i, (v, w)) in self.rate_cols.iter().enumerate() {
+            let mut d = v.dot(&yv);
+            if rows == TaskRows::Pose {
+                d += w.dot(&yw);
+            }
+            self.u[i] = d;
+            bias.fixed_rows_mut::<3>(0).axpy(qd[i], v, 1.0);
+            bias.fixed_rows_mut::<3>(3).axpy(qd[i], w, 1.0);
+        }
+        let ju = self.k.twist(&self.u);
+        let z = self.solve(&a, &mask(rows, xdd - bias - ju));
+        self.k.jt_mul(rows, &z, &mut self.tmp);
+        for ((o, &u), &t) in qdd.iter_mut().zip(&self.u).zip(&self.tmp) {
+            *o = u + t;
+        }
+    }
+}
+
+/// Zeroes the rows a position task does not constrain.
+fn mask(rows: TaskRows, mut v: Vector6<f64>) -> Vector6<f64> {
+    if rows == TaskRows::Position {
+        v.fixed_rows_mut::<3>(3).fill(0.0);
+    }
+    v
+}
+
+/// Follows `plan` (positions relative to `goal`, base frame of `chain`)
+/// from joint configuration `q0`, sampled every `1 / rate_hz` s from 0 and at
+/// the end, with the orientation moving as `orientation` says.
+///
+/// Fails with [`RobotError::StartMismatch`] if FK(q0) is not where the plan
+/// starts, and with [`RobotError::TrackingLost`] if Newton cannot keep the
+/// tip on the plan (a singularity, or the plan leaves the workspace).
+/// Joint limits are not enforced here: check them with
+/// [`JointTrajectory::check_limits`].
+pub fn follow(
+    chain: &Chain,
+    plan: &Solution<3>,
+    goal: &Vector3<f64>,
+    q0: &[f64],
+    orientation: Orientation,
+    rate_hz: f64,
+) -> Result<JointTrajectory, RobotError> {
+    chain.check_joints("q0", q0)?;
+    if let Some(i) = goal.iter().position(|v| !v.is_finite()) {
+        return Err(RobotError::InvalidValue {
+            field: "goal",
+            index: i,
+            value: goal[i],
+        });
+    }
+    let samples = plan.sample(rate_hz).ok_or(RobotError::InvalidValue {
+        field: "rate_hz",
+        index: 0,
+        value: rate_hz,
+    })?;
+    let n = chain.dof();
+    let tf = plan.t_final();
+    let mut res = Resolver {
+        k: chain.kinematics(),
+        rate_cols: vec![(Vector3::zeros(), Vector3::zeros()); n],
+        u: vec![0.0; n],
+        tmp: vec![0.0; n],
+    };
+    chain.kinematics_into(q0, &mut res.k);
+    let start = goal + plan.state(0.0).position;
+    let distance = (res.k.position() - start).norm();
+    if !(distance <= tolerances::START_MATCH) {
+        return Err(RobotError::StartMismatch { distance });
+    }
+    let r0 = res.k.tip.rotation;
+    let (rows, turn) = match orientation {
+        Orientation::Hold => (TaskRows::Pose, Vector3::zeros()),
+        Orientation::Free => (TaskRows::Position, Vector3::zeros()),
+        Orientation::Slerp(goal_q) => (
+            TaskRows::Pose,
+            (goal_q.to_rotation_matrix() * r0.inverse()).scaled_axis(),
+        ),
+    };
+    let turn = Turn {
+        start: r0,
+        total: turn,
+    };
+
+    let expected = (tf * rate_hz).ceil() as usize + 2;
+    let mut out = JointTrajectory {
+        joint_names: chain.joints().iter().map(|j| j.name.clone()).collect(),
+        times: Vec::with_capacity(expected),
+        q: Vec::with_capacity(expected * n),
+        qd: Vec::with_capacity(expected * n),
+        qdd: Vec::with_capacity(expected * n),
+        max_position_error: 0.0,
+        max_orientation_error: 0.0,
+    };
+    let mut q = q0.to_vec();
+    let mut qd = vec![0.0; n];
+    let mut qdd = vec![0.0; n];
+    let mut dq = vec![0.0; n];
+    let mut last_t = 0.0;
+    for (index, s) in samples.enumerate() {
+        let (rot, w, dw) = turn.at(s.t, tf);
+        if index > 0 {
+            let dt = s.t - last_t;
+            for ((v, &a), &b) in q.iter_mut().zip(&qd).zip(&qdd) {
+                *v += a * dt + 0.5 * b * dt * dt;
+            }
+        }
+        last_t = s.t;
+        let target = match rows {
+            TaskRows::Position => Target::Position(goal + s.position),
+            TaskRows::Pose => Target::Pose(Isometry3::from_parts(
+                Translation3::from(goal + s.position),
+                UnitQuaternion::from_rotation_matrix(&rot),
+            )),
+        };
+        // Newton on the pose.
+        let mut iteration = 0;
+        let (ep, eo) = loop {
+            chain.kinematics_into(&q, &mut res.k);
+            let (ep, eo) = errors(&target, &res.k);
+            let converged =
+                ep.norm() <= tolerances::IK_POSITION && eo.norm() <= tolerances::IK_ORIENTATION;
+            if converged || iteration == tolerances::TRACKING_ITERATIONS {
+                break (ep.norm(), eo.norm());
+            }
+            iteration += 1;
+            let a = res.k.jjt(rows);
+            let e = Vector6::new(ep.x, ep.y, ep.z, eo.x, eo.y, eo.z);
+            let y = res.solve(&a, &mask(rows, e));
+            res.k.jt_mul(rows, &y, &mut dq);
+            for (v, d) in q.iter_mut().zip(&dq) {
+                *v += d;
+            }
+        };
+        if !(ep <= tolerances::TRACKING_POSITION && eo <= tolerances::TRACKING_ORIENTATION) {
+            return Err(RobotError::TrackingLost {
+                t: s.t,
+                position_error: ep,
+                orientation_error: eo,
+            });
+        }
+        out.max_position_error = out.max_position_error.max(ep);
+        out.max_orientation_error = out.max_orientation_error.max(eo);
+        let v = s.velocity;
+        let a = s.acceleration;
+        let xd = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+        let xdd = Vector6::new(a.x, a.y, a.z, dw.x, dw.y, dw.z);
+        res.rates(rows, &xd, &xdd, &mut qd, &mut qdd);
+        out.times.push(s.t);
+        out.q.extend_from_slice(&q);
+        out.qd.extend_from_slice(&qd);
+        out.qdd.extend_from_slice(&qdd);
+    }
+    Ok(out)
+}

@@ -1,0 +1,366 @@
+//! An estimate of the tip's reachable set, from joint-space samples.
+//!
+//! [`Workspace::estimate`] draws joint configurations uniformly within the
+//! limits (splitmix64, seeded), records the tip positions in an occupancy
+//! grid, and finds a conservative inner ball: with `d` the distance from a
+//! cell's centre to the nearest centre of an empty cell (an exact Euclidean
+//! distance transform), the ball of radius `(d - sqrt(k)/2 - 1) h` about that
+//! centre (cell size `h`, grid dimension `k`) meets only occupied cells all
+//! of whose neighbours are occupied too. The largest such ball is the
+//! planner's workspace constraint ([`Workspace::contains`]); the tests check
+//! by inverse kinematics that its points are reachable.
+//!
+//! A planar chain's tip positions span a plane; the grid is then 2-D in that
+//! plane and the inner region is a disc in it.
+
+use super::chain::Chain;
+use super::ik::sample_range;
+use crate::error::RobotError;
+use crate::rng::SplitMix64;
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+
+/// Options of [`Workspace::estimate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorkspaceOptions {
+    /// Joint-space samples.
+    pub samples: usize,
+    /// Grid cells along the longest side of the samples' bounding box.
+    pub resolution: usize,
+    /// Seed of the sample generator.
+    pub seed: u64,
+}
+
+impl Default for WorkspaceOptions {
+    fn default() -> Self {
+        WorkspaceOptions {
+            samples: 200_000,
+            resolution: 40,
+            seed: 1,
+        }
+    }
+}
+
+/// The estimated workspace of a chain's tip (base frame).
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    /// Samples drawn.
+    pub samples: usize,
+    /// Smallest corner of the samples' bounding box.
+    pub min: Vector3<f64>,
+    /// Largest corner of the samples' bounding box.
+    pub max: Vector3<f64>,
+    /// Largest distance of a sample from the first joint's origin.
+    pub max_reach: f64,
+    /// Centre of the conservative inner ball.
+    pub center: Vector3<f64>,
+    /// Radius of the inner ball (0 if the grid has no interior).
+    pub radius: f64,
+    /// For a planar workspace, the plane's unit normal (the ball is then a
+    /// disc in the plane through `center`).
+    pub normal: Option<Vector3<f64>>,
+    /// Fraction of the samples inside the inner ball.
+    pub coverage: f64,
+    /// Grid cell size (m).
+    pub cell: f64,
+    grid: Grid,
+}
+
+#[derive(Debug, Clone)]
+struct Grid {
+    /// Grid axes (orthonormal rows) and origin of cell (0, 0, 0)'s corner.
+    axes: Matrix3<f64>,
+    origin: Vector3<f64>,
+    dims: [usize; 3],
+    occupied: Vec<bool>,
+}
+
+impl Grid {
+    fn index(&self, c: [usize; 3]) -> usize {
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+
+    /// The cell holding `p`, or `None` outside the grid.
+    fn cell_of(&self, p: &Vector3<f64>, h: f64) -> Option<[usize; 3]> {
+        let local = self.axes * (p - self.origin);
+        let mut c = [0usize; 3];
+        for k in 0..3 {
+            let f = if self.dims[k] == 1 {
+                0.0
+            } else {
+                (local[k] / h).floor()
+            };
+            if !(f >= 0.0 && f < self.dims[k] as f64) {
+                return None;
+            }
+            c[k] = f as usize;
+        }
+        Some(c)
+    }
+
+    fn center(&self, c: [usize; 3], h: f64) -> Vector3<f64> {
+        let mut local = Vector3::zeros();
+        for k in 0..3 {
+            if self.dims[k] > 1 {
+                local[k] = (c[k] as f64 + 0.5) * h;
+            }
+        }
+        self.origin + self.axes.transpose() * local
+    }
+}
+
+/// A plane is detected when the samples' smallest spread is below this
+/// fraction of the largest (rounding level of FK).
+const PLANAR_SPREAD: f64 = 1e-9;
+
+impl Workspace {
+    /// Samples the chain's joint space and builds the estimate.
+    pub fn estimate(chain: &Chain, options: &WorkspaceOptions) -> Result<Workspace, RobotError> {
+        if options.samples == 0 || options.resolution < 4 {
+            return Err(RobotError::InvalidValue {
+                field: if options.samples == 0 {
+                    "samples"
+                } else {
+                    "resolution"
+                },
+                index: 0,
+                value: options.samples.min(options.resolution) as f64,
+            });
+        }
+        let mut rng = SplitMix64::new(options.seed);
+        let mut k = chain.kinematics();
+        let mut q = vec![0.0; chain.dof()];
+        let ranges: Vec<(f64, f64)> = chain
+            .joints()
+            .iter()
+            .map(|j| sample_range(j.limits, chain.length_scale()))
+            .collect();
+        let mut points = Vec::with_capacity(options.samples);
+        for _ in 0..options.samples {
+            for (v, &(lo, hi)) in q.iter_mut().zip(&ranges) {
+                *v = rng.uniform(lo, hi);
+            }
+            chain.kinematics_into(&q, &mut k);
+            points.push(k.position());
+        }
+        let first = if chain.dof() > 0 {
+            chain.kinematics_into(&vec![0.0; chain.dof()], &mut k);
+            k.origins[0]
+        } else {
+            Vector3::zeros()
+        };
+        let n = points.len() as f64;
+        let mean = points.iter().sum::<Vector3<f64>>() / n;
+        let cov = points
+            .iter()
+            .map(|p| (p - mean) * (p - mean).transpose())
+            .sum::<Matrix3<f64>>()
+            / n;
+        let eig = SymmetricEigen::new(cov);
+        let (imin, imax) = {
+            let e = eig.eigenvalues;
+            let mut order = [0usize, 1, 2];
+            order.sort_by(|&a, &b| e[a].total_cmp(&e[b]));
+            (order[0], order[2])
+        };
+        let planar = eig.eigenvalues[imin] <= PLANAR_SPREAD * PLANAR_SPREAD * eig.eigenvalues[imax];
+        let axes = if planar {
+            // Rows: two in-plane directions, then the normal.
+            let nrm = eig.eigenvectors.column(imin).into_owned();
+            let u = eig.eigenvectors.column(imax).into_owned();
+            let v = nrm.cross(&u);
+            Matrix3::from_rows(&[u.transpose(), v.transpose(), nrm.transpose()])
+        } else {
+            Matrix3::identity()
+        };
+        let local: Vec<Vector3<f64>> = points.iter().map(|p| axes * p).collect();
+        let mut lmin = Vector3::repeat(f64::INFINITY);
+        let mut lmax = Vector3::repeat(f64::NEG_INFINITY);
+        for p in &local {
+            lmin = lmin.inf(p);
+            lmax = lmax.sup(p);
+        }
+        let extent = (lmax - lmin).max();
+        let h = if extent > 0.0 {
+            extent / options.resolution as f64
+        } else {
+            1.0
+        };
+        let mut dims = [1usize; 3];
+        let kdim = if planar { 2 } else { 3 };
+        for d in dims.iter_mut().take(kdim).enumerate() {
+            let (i, d) = d;
+            *d = (((lmax[i] - lmin[i]) / h).floor() as usize + 1).max(1);
+        }
+        if planar {
+            lmin[2] = local.iter().map(|p| p[2]).sum::<f64>() / n;
+        }
+        let origin = axes.transpose() * lmin;
+        let mut grid = Grid {
+            axes,
+            origin,
+            dims,
+            occupied: vec![false; dims[0] * dims[1] * dims[2]],
+        };
+        for p in &points {
+            if let Some(c) = grid.cell_of(p, h) {
+                let i = grid.index(c);
+                grid.occupied[i] = true;
+            }
+        }
+        let (center, radius) = inner_ball(&grid, h, kdim);
+        let inside = points
+            .iter()
+            .filter(|p| in_ball(p, &center, radius))
+            .count();
+        let mut min = Vector3::repeat(f64::INFINITY);
+        let mut max = Vector3::repeat(f64::NEG_INFINITY);
+        for p in &points {
+            min = min.inf(p);
+            max = max.sup(p);
+        }
+        let max_reach = points
+            .iter()
+            .map(|p| (p - first).norm())
+            .fold(0.0, f64::max);
+        Ok(Workspace {
+            samples: options.samples,
+            min,
+            max,
+            max_reach,
+            center,
+            radius,
+            normal: planar.then(|| axes.row(2).transpose()),
+            coverage: inside as f64 / n,
+            cell: h,
+            grid,
+        })
+    }
+
+    /// `true` if `p` is in the conservative inner region (the ball, or for a
+    /// planar workspace the disc within [`PLANE_TOLERANCE`] of the plane).
+    pub fn contains(&self, p: &Vector3<f64>) -> bool {
+        if let Some(nrm) = self.normal {
+            if !((p - self.center).dot(&nrm).abs() <= PLANE_TOLERANCE) {
+                return false;
+            }
+        }
+        in_ball(p, &self.center, self.radius)
+    }
+
+    /// `true` if a sample fell in the grid cell of `p` (a coarse, not
+    /// conservative, test of reachability).
+    pub fn sampled(&self, p: &Vector3<f64>) -> bool {
+        if let Some(nrm) = self.normal {
+            if !((p - self.center).dot(&nrm).abs() <= PLANE_TOLERANCE) {
+                return false;
+            }
+        }
+        self.grid
+            .cell_of(p, self.cell)
+            .is_some_and(|c| self.grid.occupied[self.grid.index(c)])
+    }
+}
+
+/// Distance (m) from the plane within which a point counts as in a planar
+/// workspace.
+pub const PLANE_TOLERANCE: f64 = 1e-9;
+
+fn in_ball(p: &Vector3<f64>, c: &Vector3<f64>, r: f64) -> bool {
+    (p - c).norm() < r
+}
+
+/// The largest conservative inner ball of the occupied cells.
+fn inner_ball(grid: &Grid, h: f64, kdim: usize) -> (Vector3<f64>, f64) {
+    // Pad with one empty cell on each side of the grid's real axes, so the
+    // outside counts as empty.
+    let mut pd = grid.dims;
+    for d in pd.iter_mut().take(kdim) {
+        *d += 2;
+    }
+    let pad = |c: usize, k: usize| if k < kdim { c + 1 } else { c };
+    let idx = |c: [usize; 3]| (c[2] * pd[1] + c[1]) * pd[0] + c[0];
+    let big = 1e30;
+    let mut f = vec![0.0f64; pd[0] * pd[1] * pd[2]];
+    for z in 0..grid.dims[2] {
+        for y in 0..grid.dims[1] {
+            for x in 0..grid.dims[0] {
+                if grid.occupied[grid.index([x, y, z])] {
+                    f[idx([pad(x, 0), pad(y, 1), pad(z, 2)])] = big;
+                }
+            }
+        }
+    }
+    // Squared distance transform, one axis at a time.
+    for axis in 0..kdim {
+        let len = pd[axis];
+        let mut line = vec![0.0; len];
+        let mut out = vec![0.0; len];
+        let others: Vec<usize> = (0..3).filter(|&k| k != axis).collect();
+        for a in 0..pd[others[0]] {
+            for b in 0..pd[others[1]] {
+                let at = |i: usize| {
+                    let mut c = [0usize; 3];
+                    c[axis] = i;
+                    c[others[0]] = a;
+                    c[others[1]] = b;
+                    idx(c)
+                };
+                for (i, v) in line.iter_mut().enumerate() {
+                    *v = f[at(i)];
+                }
+                distance_1d(&line, &mut out);
+                for (i, v) in out.iter().enumerate() {
+                    f[at(i)] = *v;
+                }
+            }
+        }
+    }
+    let mut best = (0.0f64, [0usize; 3]);
+    for z in 0..grid.dims[2] {
+        for y in 0..grid.dims[1] {
+            for x in 0..grid.dims[0] {
+                let d2 = f[idx([pad(x, 0), pad(y, 1), pad(z, 2)])];
+                if d2 > best.0 {
+                    best = (d2, [x, y, z]);
+                }
+            }
+        }
+    }
+    let d = best.0.sqrt();
+    let radius = ((d - (kdim as f64).sqrt() / 2.0 - 1.0) * h).max(0.0);
+    (grid.center(best.1, h), radius)
+}
+
+/// Felzenszwalb & Huttenlocher's 1-D squared distance transform of the
+/// sampled function `f` (lower envelope of parabolas).
+fn distance_1d(f: &[f64], out: &mut [f64]) {
+    let n = f.len();
+    let mut v = vec![0usize; n];
+    let mut z = vec![0.0f64; n + 1];
+    let mut k = 0usize;
+    z[0] = f64::NEG_INFINITY;
+    z[1] = f64::INFINITY;
+    for q in 1..n {
+        loop {
+            let p = v[k];
+            let s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q - p) as f64);
+            if s <= z[k] && k > 0 {
+                k -= 1;
+            } else {
+                k += 1;
+                v[k] = q;
+                z[k] = s;
+                z[k + 1] = f64::INFINITY;
+                break;
+            }
+        }
+    }
+    k = 0;
+    for (q, o) in out.iter_mut().enumerate() {
+        while z[k + 1] < q as f64 {
+            k += 1;
+        }
+        let d = q as f64 - v[k] as f64;
+        *o = d * d + f[v[k]];
+    }
+}
