@@ -377,8 +377,16 @@ impl Kinematics {
     /// `J J^T` for the task rows selected by `rows` (the others are set to
     /// the identity so that the 6x6 system stays decoupled).
     pub fn jjt(&self, rows: TaskRows) -> Matrix6<f64> {
+        self.jjt_active(rows, None)
+    }
+
+    /// `J J^T` over the joints marked `true` in `active` (all if `None`).
+    pub fn jjt_active(&self, rows: TaskRows, active: Option<&[bool]>) -> Matrix6<f64> {
         let mut a = Matrix6::zeros();
         for i in 0..self.axes.len() {
+            if active.is_some_and(|m| !m[i]) {
+                continue;
+            }
             let (v, om) = self.column(i);
             let c = Vector6::new(v.x, v.y, v.z, om.x, om.y, om.z);
             a.ger(1.0, &c, &c, 1.0);
@@ -393,9 +401,24 @@ impl Kinematics {
 
     /// `J^T y` into `out` (joint space), for the selected task rows.
     pub fn jt_mul(&self, rows: TaskRows, y: &Vector6<f64>, out: &mut [f64]) {
+        self.jt_mul_active(rows, y, None, out)
+    }
+
+    /// `J^T y` with the rows of inactive joints (`false` in `active`) zero.
+    pub fn jt_mul_active(
+        &self,
+        rows: TaskRows,
+        y: &Vector6<f64>,
+        active: Option<&[bool]>,
+        out: &mut [f64],
+    ) {
         let yv = y.fixed_rows::<3>(0);
         let yw = y.fixed_rows::<3>(3);
         for (i, o) in out.iter_mut().enumerate() {
+            if active.is_some_and(|m| !m[i]) {
+                *o = 0.0;
+                continue;
+            }
             let (v, om) = self.column(i);
             let mut d = v.dot(&yv);
             if rows == TaskRows::Pose {

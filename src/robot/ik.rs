@@ -15,7 +15,7 @@ use super::chain::{Chain, Kinematics, TaskRows};
 use crate::error::RobotError;
 use crate::rng::SplitMix64;
 use crate::tolerances;
-use nalgebra::{Isometry3, Matrix6, Rotation3, Vector3, Vector6};
+use nalgebra::{Isometry3, Matrix3, Matrix6, Rotation3, Vector3, Vector6};
 use std::f64::consts::PI;
 
 /// What the tip should reach.
@@ -137,10 +137,7 @@ pub fn errors(target: &Target, k: &Kinematics) -> (Vector3<f64>, Vector3<f64>) {
     let ep = target.position() - k.position();
     let eo = match target {
         Target::Position(_) => Vector3::zeros(),
-        Target::Pose(iso) => {
-            let rt = iso.rotation.to_rotation_matrix();
-            (rt * k.tip.rotation.inverse()).scaled_axis()
-        }
+        Target::Pose(iso) => rotation_error(&iso.rotation.to_rotation_matrix(), &k.tip.rotation),
     };
     (ep, eo)
 }
@@ -244,6 +241,13 @@ pub(crate) fn sample_range(l: super::Limits, scale: f64) -> (f64, f64) {
     }
 }
 
+/// An attempt is abandoned when its squared residual has not fallen below
+/// `STALL_RATIO` times its value `STALL_WINDOW` iterations earlier.
+const STALL_WINDOW: usize = 10;
+const STALL_RATIO: f64 = 0.25;
+/// Re-solves per iteration when joints at their bounds are frozen.
+const ACTIVE_SET_PASSES: usize = 3;
+
 struct AttemptResult {
     converged: bool,
     position_error: f64,
@@ -256,6 +260,7 @@ struct Work {
     k: Kinematics,
     dq: Vec<f64>,
     trial: Vec<f64>,
+    active: Vec<bool>,
 }
 
 impl Work {
@@ -264,6 +269,7 @@ impl Work {
             k: chain.kinematics(),
             dq: vec![0.0; chain.dof()],
             trial: vec![0.0; chain.dof()],
+            active: vec![true; chain.dof()],
         }
     }
 
@@ -287,22 +293,49 @@ impl Work {
         let done = |ep: &Vector3<f64>, eo: &Vector3<f64>| {
             ep.norm() <= options.position_tolerance && eo.norm() <= options.orientation_tolerance
         };
+        let mut checkpoint = cost;
         while iterations < options.max_iterations && !done(&ep, &eo) {
             iterations += 1;
-            let mut a = self.k.jjt(rows);
-            scale_orientation(&mut a, scale, rows);
-            let trace = a.trace() / 6.0;
-            let r = weigh(&ep, &eo);
-            let y = match damped_solve(&a, &r, lambda * trace) {
-                Some(y) => y,
-                None => {
-                    lambda *= 10.0;
-                    continue;
+            if iterations % STALL_WINDOW == 0 {
+                // Stalled (a local minimum or a limit in the way): restart.
+                if cost > STALL_RATIO * checkpoint {
+                    break;
                 }
-            };
-            let mut ys = y;
-            ys.fixed_rows_mut::<3>(3).scale_mut(scale);
-            self.k.jt_mul(rows, &ys, &mut self.dq);
+                checkpoint = cost;
+            }
+            // Active set: a joint at a bound whose step points outward is
+            // frozen and the step is solved again without it.
+            self.active.fill(true);
+            let r = weigh(&ep, &eo);
+            let mut solved = true;
+            for _ in 0..=ACTIVE_SET_PASSES {
+                let mut a = self.k.jjt_active(rows, Some(&self.active));
+                scale_orientation(&mut a, scale, rows);
+                let trace = a.trace().max(f64::MIN_POSITIVE) / 6.0;
+                let Some(mut y) = damped_solve(&a, &r, lambda * trace) else {
+                    solved = false;
+                    break;
+                };
+                y.fixed_rows_mut::<3>(3).scale_mut(scale);
+                self.k
+                    .jt_mul_active(rows, &y, Some(&self.active), &mut self.dq);
+                let mut changed = false;
+                for (i, j) in chain.joints().iter().enumerate() {
+                    let outward = (q[i] <= j.limits.lower && self.dq[i] < 0.0)
+                        || (q[i] >= j.limits.upper && self.dq[i] > 0.0);
+                    if self.active[i] && outward {
+                        self.active[i] = false;
+                        changed = true;
+                    }
+                }
+                if !changed {
+                    break;
+                }
+            }
+            if !solved {
+                lambda *= 10.0;
+                continue;
+            }
             for ((t, &v), &d) in self.trial.iter_mut().zip(q.iter()).zip(&self.dq) {
                 *t = v + d;
             }
@@ -352,7 +385,34 @@ pub(crate) fn damped_solve(a: &Matrix6<f64>, r: &Vector6<f64>, mu: f64) -> Optio
 }
 
 /// The rotation vector (axis times angle, base frame) that turns `from`
-/// into `to`: `log(to from^T)`.
+/// into `to`: `log(to from^T)`. Accurate to rounding for small angles
+/// (`atan2` of the skew part's norm and the trace, where `acos` of the trace
+/// alone would lose half the digits).
 pub fn rotation_error(to: &Rotation3<f64>, from: &Rotation3<f64>) -> Vector3<f64> {
-    (to * from.inverse()).scaled_axis()
+    let r = (to * from.inverse()).into_inner();
+    let v = 0.5
+        * Vector3::new(
+            r[(2, 1)] - r[(1, 2)],
+            r[(0, 2)] - r[(2, 0)],
+            r[(1, 0)] - r[(0, 1)],
+        );
+    let s = v.norm();
+    let c = 0.5 * (r.trace() - 1.0);
+    if s < 1e-6 && c > 0.0 {
+        // theta / sin(theta) = 1 + s^2/6 + ... ; the first term is exact to 1e-13.
+        return v * (1.0 + s * s / 6.0);
+    }
+    let theta = s.atan2(c);
+    if s > 1e-6 {
+        return v * (theta / s);
+    }
+    // theta near pi: the axis from the symmetric part.
+    let b = (r + r.transpose()) * 0.5 - Matrix3::identity() * c;
+    let col = (0..3)
+        .map(|i| b.column(i).into_owned())
+        .max_by(|a, b| a.norm_squared().total_cmp(&b.norm_squared()))
+        .unwrap_or_else(Vector3::x);
+    let axis = col.normalize();
+    let axis = if axis.dot(&v) < 0.0 { -axis } else { axis };
+    axis * theta
 }

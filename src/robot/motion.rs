@@ -19,7 +19,7 @@
 //! acceleration is bounded and it starts and ends at rest, like the plan.
 
 use super::chain::{Chain, Kinematics, TaskRows};
-use super::ik::{damped_solve, errors, Target};
+use super::ik::{damped_solve, errors, rotation_error, Target};
 use crate::error::RobotError;
 use crate::solver::Solution;
 use crate::tolerances;
@@ -381,7 +381,7 @@ pub fn follow(
         Orientation::Free => (TaskRows::Position, Vector3::zeros()),
         Orientation::Slerp(goal_q) => (
             TaskRows::Pose,
-            (goal_q.to_rotation_matrix() * r0.inverse()).scaled_axis(),
+            rotation_error(&goal_q.to_rotation_matrix(), &r0),
         ),
     };
     let turn = Turn {
