@@ -1,0 +1,295 @@
+//! Loading URDF models: every malformed input is a typed error that names
+//! what is wrong, and mesh paths resolve without ROS.
+
+use std::path::{Path, PathBuf};
+use tangent::robot::{LoadOptions, Robot, Shape};
+use tangent::RobotError;
+
+fn load(text: &str) -> Result<Robot, RobotError> {
+    Robot::from_urdf_str(text, Path::new("/nonexistent"), &LoadOptions::default())
+}
+
+fn two_links(joint: &str) -> String {
+    format!(r#"<robot name="t"><link name="a"/><link name="b"/>{joint}</robot>"#)
+}
+
+fn revolute(limit: &str) -> String {
+    two_links(&format!(
+        r#"<joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+           <axis xyz="0 0 1"/>{limit}</joint>"#
+    ))
+}
+
+#[test]
+fn the_bundled_models_load_with_their_published_limits() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let ur = Robot::from_file(format!("{root}/robots/ur5e/ur5e.urdf")).unwrap();
+    let c = ur.chain(ur.root_name(), ur.default_tip().unwrap()).unwrap();
+    assert_eq!(c.dof(), 6);
+    assert_eq!(c.tip(), "tool0");
+    let l = &c.joints()[2].limits; // elbow: +-pi
+    assert_eq!(
+        (l.lower, l.upper),
+        (-std::f64::consts::PI, std::f64::consts::PI)
+    );
+    assert_eq!(c.joints()[3].limits.effort, 28.0);
+    assert!(c
+        .joints()
+        .iter()
+        .all(|j| j.limits.acceleration.is_infinite()));
+    let panda = Robot::from_file(format!("{root}/robots/panda/panda.urdf")).unwrap();
+    let c = panda.chain("panda_link0", "panda_hand_tcp").unwrap();
+    let l = &c.joints()[3].limits;
+    assert_eq!((l.lower, l.upper, l.velocity), (-3.0718, -0.0698, 2.175));
+    assert_eq!((l.acceleration, l.jerk, l.effort), (12.5, 6250.0, 87.0));
+    let iiwa = Robot::from_file(format!("{root}/robots/iiwa14/iiwa14.urdf")).unwrap();
+    let c = iiwa.chain("iiwa_link_0", "iiwa_link_ee").unwrap();
+    assert_eq!(c.joints()[6].limits.upper, 3.0543);
+    assert_eq!(c.joints()[3].limits.acceleration, 11.36);
+    for r in [&ur, &panda, &iiwa] {
+        // Every moving link has collision geometry.
+        for j in r
+            .joints
+            .iter()
+            .filter(|j| j.kind != tangent::robot::JointKind::Fixed)
+        {
+            assert!(
+                !r.links[j.child].collisions.is_empty(),
+                "{}",
+                r.links[j.child].name
+            );
+        }
+    }
+}
+
+#[test]
+fn malformed_xml_is_a_parse_error() {
+    let e = load("<robot name='x'><link name='a'>").unwrap_err();
+    assert_eq!(e.kind(), "parse");
+    let e = load("not xml at all").unwrap_err();
+    assert_eq!(e.kind(), "parse");
+    let e = load(r#"<robot name="x"></robot>"#).unwrap_err();
+    assert_eq!(e.kind(), "parse");
+    // A revolute <limit> without the required velocity attribute.
+    let e = load(&revolute(r#"<limit lower="-1" upper="1" effort="1"/>"#)).unwrap_err();
+    assert_eq!(e.kind(), "parse", "{e}");
+}
+
+#[test]
+fn a_missing_file_is_an_io_error_with_the_path() {
+    let e = Robot::from_file("/no/such/robot.urdf").unwrap_err();
+    assert_eq!(e.kind(), "io");
+    assert!(e.to_string().contains("/no/such/robot.urdf"), "{e}");
+}
+
+#[test]
+fn structural_errors_name_the_offending_link_or_joint() {
+    let e = load(&two_links(
+        r#"<joint name="j" type="fixed"><parent link="a"/><child link="c"/></joint>"#,
+    ))
+    .unwrap_err();
+    assert!(
+        matches!(&e, RobotError::UnknownLink { link, .. } if link == "c"),
+        "{e}"
+    );
+
+    let cycle = r#"<robot name="t"><link name="r"/><link name="a"/>
+      <joint name="j0" type="fixed"><parent link="a"/><child link="a"/></joint>
+      </robot>"#;
+    assert_eq!(load(cycle).unwrap_err().kind(), "cycle");
+    let cycle2 = r#"<robot name="t"><link name="r"/><link name="a"/><link name="b"/>
+      <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
+      <joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint>
+      </robot>"#;
+    assert_eq!(load(cycle2).unwrap_err().kind(), "cycle");
+
+    let two = r#"<robot name="t"><link name="a"/><link name="b"/><link name="c"/>
+      <joint name="j1" type="fixed"><parent link="a"/><child link="c"/></joint>
+      <joint name="j2" type="fixed"><parent link="b"/><child link="c"/></joint></robot>"#;
+    let e = load(two).unwrap_err();
+    assert!(
+        matches!(&e, RobotError::TwoParents { link, .. } if link == "c"),
+        "{e}"
+    );
+
+    let roots = r#"<robot name="t"><link name="a"/><link name="b"/></robot>"#;
+    assert_eq!(load(roots).unwrap_err().kind(), "multiple_roots");
+
+    let dup = r#"<robot name="t"><link name="a"/><link name="a"/></robot>"#;
+    assert_eq!(load(dup).unwrap_err().kind(), "duplicate_name");
+}
+
+#[test]
+fn unsupported_joints_fail_when_they_are_on_the_chain() {
+    let r = load(&two_links(
+        r#"<joint name="f" type="floating"><parent link="a"/><child link="b"/></joint>"#,
+    ))
+    .unwrap();
+    let e = r.chain("a", "b").unwrap_err();
+    assert!(
+        matches!(&e, RobotError::UnsupportedJoint { joint, kind } if joint == "f" && kind == "floating"),
+        "{e}"
+    );
+    let mimic = r#"<robot name="t"><link name="a"/><link name="b"/><link name="c"/>
+      <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j1"/></joint></robot>"#;
+    let e = load(mimic).unwrap().chain("a", "c").unwrap_err();
+    assert_eq!(e.kind(), "unsupported_joint");
+    // Base below the tip is not a chain.
+    let r = load(&revolute(
+        r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#,
+    ))
+    .unwrap();
+    assert_eq!(r.chain("b", "a").unwrap_err().kind(), "not_a_chain");
+    assert_eq!(r.chain("a", "zz").unwrap_err().kind(), "unknown_link");
+}
+
+#[test]
+fn invalid_numbers_are_rejected_with_the_value() {
+    let cases = [
+        (
+            r#"<limit lower="1" upper="-1" effort="1" velocity="1"/>"#,
+            "range",
+        ),
+        (
+            r#"<limit lower="-1" upper="1" effort="1" velocity="0"/>"#,
+            "velocity",
+        ),
+        (
+            r#"<limit lower="-1" upper="1" effort="1" velocity="-2"/>"#,
+            "velocity",
+        ),
+        (
+            r#"<limit lower="nan" upper="1" effort="1" velocity="1"/>"#,
+            "lower",
+        ),
+        (
+            r#"<limit lower="-1" upper="1" effort="-1" velocity="1"/>"#,
+            "effort",
+        ),
+    ];
+    for (limit, what) in cases {
+        let e = load(&revolute(limit)).unwrap_err();
+        assert_eq!(e.kind(), "invalid_joint", "{limit}: {e}");
+        assert!(e.to_string().contains(what), "{e}");
+    }
+    let zero_axis = two_links(
+        r#"<joint name="j" type="continuous"><parent link="a"/><child link="b"/>
+           <axis xyz="0 0 0"/></joint>"#,
+    );
+    assert!(load(&zero_axis).unwrap_err().to_string().contains("axis"));
+    let nan_origin = two_links(
+        r#"<joint name="j" type="fixed"><parent link="a"/><child link="b"/>
+           <origin xyz="0 inf 0"/></joint>"#,
+    );
+    let e = load(&nan_origin).unwrap_err();
+    assert!(e.to_string().contains("origin inf"), "{e}");
+    let radius = r#"<robot name="t"><link name="a"><collision><geometry>
+      <sphere radius="-0.1"/></geometry></collision></link></robot>"#;
+    let e = load(radius).unwrap_err();
+    assert!(
+        matches!(&e, RobotError::InvalidGeometry { value, .. } if *value == -0.1),
+        "{e}"
+    );
+    // A continuous joint without <limit> is unlimited.
+    let cont = two_links(
+        r#"<joint name="j" type="continuous"><parent link="a"/><child link="b"/>
+           <axis xyz="0 0 1"/></joint>"#,
+    );
+    let r = load(&cont).unwrap();
+    let l = r.chain("a", "b").unwrap().joints()[0].limits;
+    assert!(l.lower.is_infinite() && l.upper.is_infinite() && l.velocity.is_infinite());
+}
+
+fn mesh_robot(filename: &str) -> String {
+    format!(
+        r#"<robot name="m"><link name="a"><collision><geometry>
+        <mesh filename="{filename}" scale="0.001 0.001 0.001"/></geometry></collision></link></robot>"#
+    )
+}
+
+fn temp_tree() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tangent-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("my_pkg/meshes")).unwrap();
+    std::fs::create_dir_all(dir.join("my_pkg/urdf")).unwrap();
+    std::fs::write(dir.join("my_pkg/meshes/link.stl"), b"solid x\nendsolid x\n").unwrap();
+    dir
+}
+
+#[test]
+fn mesh_paths_resolve_without_ros_and_missing_meshes_name_the_path() {
+    let dir = temp_tree();
+    let urdf_dir = dir.join("my_pkg/urdf");
+    let want = dir.join("my_pkg/meshes/link.stl");
+    let opts = LoadOptions::default();
+    for name in [
+        "package://my_pkg/meshes/link.stl",
+        "../meshes/link.stl",
+        &format!("file://{}", want.display()),
+    ] {
+        let r = Robot::from_urdf_str(&mesh_robot(name), &urdf_dir, &opts).unwrap();
+        match &r.links[0].collisions[0].shape {
+            Shape::Mesh { path, scale } => {
+                assert_eq!(path.canonicalize().unwrap(), want.canonicalize().unwrap());
+                assert_eq!(scale.x, 0.001);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    // A package mapped explicitly.
+    let mapped = LoadOptions {
+        packages: vec![("other".into(), dir.join("my_pkg"))],
+        ..LoadOptions::default()
+    };
+    Robot::from_urdf_str(
+        &mesh_robot("package://other/meshes/link.stl"),
+        &urdf_dir,
+        &mapped,
+    )
+    .unwrap();
+    // Missing: the error carries the link, the name and the paths tried.
+    let e = Robot::from_urdf_str(
+        &mesh_robot("package://my_pkg/meshes/gone.stl"),
+        &urdf_dir,
+        &opts,
+    )
+    .unwrap_err();
+    match &e {
+        RobotError::MissingMesh {
+            link,
+            filename,
+            tried,
+        } => {
+            assert_eq!(link, "a");
+            assert_eq!(filename, "package://my_pkg/meshes/gone.stl");
+            assert!(tried.iter().any(|p| p.ends_with("my_pkg/meshes/gone.stl")));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(e.to_string().contains("gone.stl"));
+    // A ROS package name with a hyphen (urdf-rs's resolver skips those).
+    let e = Robot::from_urdf_str(
+        &mesh_robot("package://example-robot-data/x.stl"),
+        &urdf_dir,
+        &opts,
+    )
+    .unwrap_err();
+    assert_eq!(e.kind(), "missing_mesh");
+    let e = Robot::from_urdf_str(&mesh_robot("https://example.com/x.stl"), &urdf_dir, &opts)
+        .unwrap_err();
+    assert_eq!(e.kind(), "missing_mesh");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn joint_vectors_are_checked() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let ur = Robot::from_file(format!("{root}/robots/ur5e/ur5e.urdf")).unwrap();
+    let c = ur.chain("base_link", "tool0").unwrap();
+    assert_eq!(c.fk(&[0.0; 5]).unwrap_err().kind(), "joint_count");
+    let e = c.fk(&[0.0, 0.0, 0.0, f64::NAN, 0.0, 0.0]).unwrap_err();
+    assert!(e.to_string().contains("q[3]"), "{e}");
+    assert_eq!(c.jacobian(&[0.0; 7]).unwrap_err().kind(), "joint_count");
+}
