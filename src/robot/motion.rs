@@ -404,15 +404,25 @@ pub fn follow(
     let mut qdd = vec![0.0; n];
     let mut dq = vec![0.0; n];
     let mut last_t = 0.0;
+    let mut last_dt = 1.0;
+    let mut qdd_prev = vec![0.0; n];
     for (index, s) in samples.enumerate() {
         let (rot, w, dw) = turn.at(s.t, tf);
         if index > 0 {
+            // Third-order prediction: with the jerk from the last two
+            // accelerations, the local error is O(dt^4). Newton removes the
+            // task-space part of it; on a redundant chain the null-space
+            // part stays, so the order matters there.
             let dt = s.t - last_t;
-            for ((v, &a), &b) in q.iter_mut().zip(&qd).zip(&qdd) {
-                *v += a * dt + 0.5 * b * dt * dt;
+            let have_jerk = index > 1;
+            for (((v, &a), &b), &b0) in q.iter_mut().zip(&qd).zip(&qdd).zip(&qdd_prev) {
+                let jerk = if have_jerk { (b - b0) / last_dt } else { 0.0 };
+                *v += dt * (a + dt * (0.5 * b + dt * jerk / 6.0));
             }
+            last_dt = dt;
         }
         last_t = s.t;
+        qdd_prev.copy_from_slice(&qdd);
         let target = match rows {
             TaskRows::Position => Target::Position(goal + s.position),
             TaskRows::Pose => Target::Pose(Isometry3::from_parts(
