@@ -6,15 +6,18 @@
 //! cell's centre to the nearest centre of an empty cell (an exact Euclidean
 //! distance transform), the ball of radius `(d - sqrt(k)/2 - 1) h` about that
 //! centre (cell size `h`, grid dimension `k`) meets only occupied cells all
-//! of whose neighbours are occupied too. The largest such ball is the
-//! planner's workspace constraint ([`Workspace::contains`]); the tests check
-//! by inverse kinematics that its points are reachable.
+//! of whose neighbours are occupied too. Voids thinner than a cell escape
+//! any grid, so the largest such ball is then certified by inverse
+//! kinematics: random points in it are solved, each failure shrinks the
+//! ball to exclude the point (the best centre is chosen again), until a
+//! whole round succeeds. The result is the planner's workspace constraint
+//! ([`Workspace::contains`]); the tests check it again with fresh points.
 //!
 //! A planar chain's tip positions span a plane; the grid is then 2-D in that
 //! plane and the inner region is a disc in it.
 
 use super::chain::Chain;
-use super::ik::sample_range;
+use super::ik::{self, sample_range, IkOptions, IkStatus, Target};
 use crate::error::RobotError;
 use crate::rng::SplitMix64;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
@@ -28,14 +31,20 @@ pub struct WorkspaceOptions {
     pub resolution: usize,
     /// Seed of the sample generator.
     pub seed: u64,
+    /// Random points per certification round of the inner ball.
+    pub certify_points: usize,
+    /// Largest number of certification rounds (0: no certification).
+    pub certify_rounds: usize,
 }
 
 impl Default for WorkspaceOptions {
     fn default() -> Self {
         WorkspaceOptions {
-            samples: 200_000,
-            resolution: 40,
+            samples: 1_000_000,
+            resolution: 60,
             seed: 1,
+            certify_points: 256,
+            certify_rounds: 40,
         }
     }
 }
@@ -60,6 +69,11 @@ pub struct Workspace {
     pub normal: Option<Vector3<f64>>,
     /// Fraction of the samples inside the inner ball.
     pub coverage: f64,
+    /// Random points of the final ball that inverse kinematics reached
+    /// (all that were tried in the last round).
+    pub certified_points: usize,
+    /// Points found unreachable while certifying (each shrank the ball).
+    pub unreachable_points: usize,
     /// Grid cell size (m).
     pub cell: f64,
     grid: Grid,
@@ -207,7 +221,41 @@ impl Workspace {
                 grid.occupied[i] = true;
             }
         }
-        let (center, radius) = inner_ball(&grid, h, kdim);
+        // Sub-cell voids (the UR arms cannot bring the flange within
+        // d4 - d6 = 3.4 cm of the base axis) hide from any grid, so the
+        // ball is certified by inverse kinematics on random points in it:
+        // a point that fails shrinks the ball, and the search goes on until
+        // a round of points all succeed.
+        let candidates = cell_balls(&grid, h, kdim);
+        let normal = planar.then(|| axes.row(2).transpose());
+        let mut unreachable = Vec::new();
+        let mut certified = 0;
+        let (mut center, mut radius) = best_ball(&candidates, &unreachable);
+        let ik_options = IkOptions {
+            restarts: 20,
+            ..IkOptions::default()
+        };
+        for _round in 0..options.certify_rounds {
+            let mut failed = false;
+            for _ in 0..options.certify_points {
+                let p = center + random_in_ball(&mut rng, normal.as_ref()) * radius;
+                let sol = ik::solve(chain, &Target::Position(p), None, &ik_options)?;
+                if sol.status == IkStatus::Converged {
+                    certified += 1;
+                } else {
+                    unreachable.push(p);
+                    failed = true;
+                }
+            }
+            if !failed {
+                break;
+            }
+            certified = 0;
+            (center, radius) = best_ball(&candidates, &unreachable);
+        }
+        if certified == 0 {
+            radius = 0.0;
+        }
         let inside = points
             .iter()
             .filter(|p| in_ball(p, &center, radius))
@@ -229,8 +277,10 @@ impl Workspace {
             max_reach,
             center,
             radius,
-            normal: planar.then(|| axes.row(2).transpose()),
+            normal,
             coverage: inside as f64 / n,
+            certified_points: certified,
+            unreachable_points: unreachable.len(),
             cell: h,
             grid,
         })
@@ -265,12 +315,30 @@ impl Workspace {
 /// workspace.
 pub const PLANE_TOLERANCE: f64 = 1e-9;
 
+/// A uniform point in the unit ball (or the unit disc normal to `normal`).
+fn random_in_ball(rng: &mut SplitMix64, normal: Option<&Vector3<f64>>) -> Vector3<f64> {
+    loop {
+        let mut d = Vector3::new(
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        );
+        if let Some(n) = normal {
+            d -= n * n.dot(&d);
+        }
+        if d.norm_squared() < 1.0 {
+            return d;
+        }
+    }
+}
+
 fn in_ball(p: &Vector3<f64>, c: &Vector3<f64>, r: f64) -> bool {
     (p - c).norm() < r
 }
 
-/// The largest conservative inner ball of the occupied cells.
-fn inner_ball(grid: &Grid, h: f64, kdim: usize) -> (Vector3<f64>, f64) {
+/// For every occupied cell, its centre and the radius of the largest ball
+/// about it that meets only occupied cells with occupied neighbours.
+fn cell_balls(grid: &Grid, h: f64, kdim: usize) -> Vec<(Vector3<f64>, f64)> {
     // Pad with one empty cell on each side of the grid's real axes, so the
     // outside counts as empty.
     let mut pd = grid.dims;
@@ -315,21 +383,43 @@ fn inner_ball(grid: &Grid, h: f64, kdim: usize) -> (Vector3<f64>, f64) {
             }
         }
     }
-    let mut best = (0.0f64, [0usize; 3]);
+    let margin = (kdim as f64).sqrt() / 2.0 + 1.0;
+    let mut out = Vec::new();
     for z in 0..grid.dims[2] {
         for y in 0..grid.dims[1] {
             for x in 0..grid.dims[0] {
-                let d2 = f[idx([pad(x, 0), pad(y, 1), pad(z, 2)])];
-                if d2 > best.0 {
-                    best = (d2, [x, y, z]);
+                let d = f[idx([pad(x, 0), pad(y, 1), pad(z, 2)])].sqrt();
+                let r = (d - margin) * h;
+                if r > 0.0 {
+                    out.push((grid.center([x, y, z], h), r));
                 }
             }
         }
     }
-    let d = best.0.sqrt();
-    let radius = ((d - (kdim as f64).sqrt() / 2.0 - 1.0) * h).max(0.0);
-    (grid.center(best.1, h), radius)
+    out
 }
+
+/// The largest ball among `candidates` once each is shrunk to exclude the
+/// `unreachable` points; `(centre, 0)` if none is left.
+fn best_ball(
+    candidates: &[(Vector3<f64>, f64)],
+    unreachable: &[Vector3<f64>],
+) -> (Vector3<f64>, f64) {
+    candidates
+        .iter()
+        .map(|&(c, r)| {
+            let r = unreachable
+                .iter()
+                .fold(r, |r, f| r.min((f - c).norm() * CERTIFY_SHRINK));
+            (c, r)
+        })
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((Vector3::zeros(), 0.0))
+}
+
+/// A ball is shrunk to this fraction of its distance to a point that
+/// inverse kinematics could not reach.
+const CERTIFY_SHRINK: f64 = 0.98;
 
 /// Felzenszwalb & Huttenlocher's 1-D squared distance transform of the
 /// sampled function `f` (lower envelope of parabolas).
