@@ -170,3 +170,113 @@ pub struct SampleRecord {
     /// Acceleration.
     pub acceleration: Vec<f64>,
 }
+
+/// Reads an optional array of numbers; `Ok(None)` when the field is absent.
+fn optional_array(
+    obj: &serde_json::Map<String, Value>,
+    field: &'static str,
+) -> Result<Option<Vec<f64>>, RecordError> {
+    if obj.contains_key(field) {
+        number_array(obj, field).map(Some)
+    } else {
+        Ok(None)
+    }
+}
+
+/// Parses a line as a JSON object and returns it with its `id`.
+fn object(line: &str) -> Result<(serde_json::Map<String, Value>, Option<Value>), RecordError> {
+    let value: Value =
+        serde_json::from_str(line).map_err(|e| RecordError::InvalidJson(e.to_string()))?;
+    match value {
+        Value::Object(obj) => {
+            let id = obj.get("id").cloned();
+            Ok((obj, id))
+        }
+        _ => Err(RecordError::NotAnObject),
+    }
+}
+
+/// A `tangent fk` input line: `{"q":[..]}` with an optional `"id"`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FkRecord {
+    /// The caller's identifier, echoed back.
+    pub id: Option<Value>,
+    /// Joint positions.
+    pub q: Vec<f64>,
+}
+
+/// Parses a `tangent fk` line.
+pub fn parse_fk(line: &str) -> Result<FkRecord, (Option<Value>, RecordError)> {
+    let (obj, id) = object(line).map_err(|e| (None, e))?;
+    let q = number_array(&obj, "q").map_err(|e| (id.clone(), e))?;
+    Ok(FkRecord { id, q })
+}
+
+/// A `tangent ik` input line: `{"position":[x,y,z]}` with optional
+/// `"orientation":[qx,qy,qz,qw]` (held if given, free if not), `"seed":[..]`
+/// and `"id"`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkRecord {
+    /// The caller's identifier, echoed back.
+    pub id: Option<Value>,
+    /// Target position.
+    pub position: Vec<f64>,
+    /// Target orientation as a quaternion (x, y, z, w), if any.
+    pub orientation: Option<Vec<f64>>,
+    /// Start configuration, if any.
+    pub seed: Option<Vec<f64>>,
+}
+
+/// Parses a `tangent ik` line.
+pub fn parse_ik(line: &str) -> Result<IkRecord, (Option<Value>, RecordError)> {
+    let (obj, id) = object(line).map_err(|e| (None, e))?;
+    let fail = |e| (id.clone(), e);
+    let position = number_array(&obj, "position").map_err(fail)?;
+    let orientation = optional_array(&obj, "orientation").map_err(fail)?;
+    let seed = optional_array(&obj, "seed").map_err(fail)?;
+    Ok(IkRecord {
+        id,
+        position,
+        orientation,
+        seed,
+    })
+}
+
+/// A pose output line of `tangent fk`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PoseRecord {
+    /// The caller's identifier.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub id: Option<Value>,
+    /// Tip position (m, base frame).
+    pub position: [f64; 3],
+    /// Tip orientation as a unit quaternion (x, y, z, w).
+    pub orientation: [f64; 4],
+}
+
+/// A joint-solution output line of `tangent ik`.
+#[derive(Debug, Clone, Serialize)]
+pub struct JointsRecord {
+    /// The caller's identifier.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub id: Option<Value>,
+    /// Joint positions.
+    pub q: Vec<f64>,
+    /// `"converged"` or `"not_converged"`.
+    pub status: &'static str,
+    /// Remaining position error (m).
+    pub position_error: f64,
+    /// Remaining orientation error (rad).
+    pub orientation_error: f64,
+    /// Iterations used.
+    pub iterations: usize,
+}
+
+/// The one-line error record for any error with a kind.
+pub fn error_line(id: Option<Value>, kind: &'static str, message: String) -> String {
+    serde_json::to_string(&ErrorRecord {
+        id,
+        error: ErrorBody { kind, message },
+    })
+    .unwrap_or_else(|e| format!("{{\"error\":{{\"kind\":\"internal\",\"message\":\"{e}\"}}}}"))
+}

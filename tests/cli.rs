@@ -121,3 +121,175 @@ fn trajectory_and_bench_print_json() {
     assert!(v["per_call_ns"]["median"].as_f64().unwrap() > 0.0);
     assert!(v["mean_T"].as_f64().unwrap() > 0.5);
 }
+
+fn urdf(name: &str) -> String {
+    format!("{}/robots/{name}/{name}.urdf", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn fk_then_ik_round_trips_through_the_cli() {
+    let ur = urdf("ur5e");
+    let q = [0.4, -1.3, 1.5, -0.9, 1.2, 0.3];
+    let input = format!("{{\"q\":{q:?},\"id\":\"a\"}}\n{{\"q\":[1,2]}}\nnot json\n");
+    let (code, out, _) = tangent(&["fk", "--robot", &ur, "--tip", "tool0"], &input);
+    assert_eq!(code, 1);
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 3);
+    assert_eq!(lines[0]["id"], "a");
+    assert_eq!(lines[1]["error"]["kind"], "joint_count");
+    assert_eq!(lines[2]["error"]["kind"], "invalid_json");
+    // The pose agrees with the library.
+    let robot = tangent::robot::Robot::from_file(&ur).unwrap();
+    let chain = robot.chain("base_link", "tool0").unwrap();
+    let pose = chain.fk(&q).unwrap();
+    let p: Vec<f64> = serde_json::from_value(lines[0]["position"].clone()).unwrap();
+    let o: Vec<f64> = serde_json::from_value(lines[0]["orientation"].clone()).unwrap();
+    assert!((nalgebra::Vector3::from_column_slice(&p) - pose.translation.vector).norm() < 1e-15);
+    assert!((o[3] - pose.rotation.w).abs() < 1e-15 && (o[0] - pose.rotation.i).abs() < 1e-15);
+    // Back through ik, pose target, then position-only with a seed.
+    let ik_in = format!(
+        "{{\"position\":{p:?},\"orientation\":{o:?}}}\n{{\"position\":{p:?},\"seed\":{q:?}}}\n\
+         {{\"position\":[5,0,0]}}\n{{\"position\":[1,2]}}\n{{\"position\":[0.3,0.2,0.3],\"orientation\":[0,0,0,0]}}\n"
+    );
+    let (code, out, _) = tangent(&["ik", "--robot", &ur], &ik_in);
+    assert_eq!(code, 1);
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 5);
+    for l in &lines[..2] {
+        assert_eq!(l["status"], "converged");
+        let qs: Vec<f64> = serde_json::from_value(l["q"].clone()).unwrap();
+        let got = chain.fk(&qs).unwrap().translation.vector;
+        assert!((got - pose.translation.vector).norm() < 1e-9);
+    }
+    assert_eq!(lines[2]["status"], "not_converged");
+    assert_eq!(lines[3]["error"]["kind"], "invalid_field");
+    assert_eq!(lines[4]["error"]["kind"], "invalid_field");
+}
+
+#[test]
+fn move_plans_within_the_limits_and_writes_the_joint_trajectory() {
+    let csv = std::env::temp_dir().join(format!("tangent-move-{}.csv", std::process::id()));
+    let args = [
+        "move",
+        "--robot",
+        &urdf("ur5e"),
+        "--q0",
+        "0.3,-1.6,1.8,-1.8,-1.57,0",
+        "--goal",
+        "0.3,0.4,0.4",
+        "--out",
+        csv.to_str().unwrap(),
+    ];
+    let (code, out, err) = tangent(&args, "");
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(s["limits"]["ok"], true);
+    assert_eq!(s["rbar_from_limits"], true);
+    assert!(s["binding_above_rbar"]["joint"].is_string());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows = text.lines().count() - 1;
+    assert_eq!(rows as u64, s["samples"].as_u64().unwrap());
+    assert_eq!(text.lines().next().unwrap().split(',').count(), 1 + 3 * 6);
+    let _ = std::fs::remove_file(&csv);
+    // Far above the found bound: a violation, exit status 1.
+    let fast = format!("{}", 4.0 * s["rbar"].as_f64().unwrap());
+    let args = [
+        "move",
+        "--robot",
+        &urdf("ur5e"),
+        "--q0",
+        "0.3,-1.6,1.8,-1.8,-1.57,0",
+        "--goal",
+        "0.3,0.4,0.4",
+        "--rbar",
+        &fast,
+    ];
+    let (code, out, _) = tangent(&args, "");
+    assert_eq!(code, 1);
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(s["limits"]["first_violation"]["limit_kind"], "velocity");
+}
+
+#[test]
+fn robot_commands_fail_with_one_line_and_status_2() {
+    let cases: Vec<Vec<String>> = vec![
+        vec!["robot".into(), "info".into(), "/no/such.urdf".into()],
+        vec![
+            "fk".into(),
+            "--robot".into(),
+            urdf("ur5e"),
+            "--tip".into(),
+            "nowhere".into(),
+        ],
+        vec![
+            "move".into(),
+            "--robot".into(),
+            urdf("ur5e"),
+            "--q0".into(),
+            "0,0".into(),
+            "--goal".into(),
+            "0.3,0.3,0.3".into(),
+        ],
+        vec![
+            "move".into(),
+            "--robot".into(),
+            urdf("ur5e"),
+            "--q0".into(),
+            "0.3,-1.6,1.8,-1.8,-1.57,0".into(),
+            "--goal".into(),
+            "0.3,0.3".into(),
+        ],
+        vec![
+            "move".into(),
+            "--robot".into(),
+            urdf("ur5e"),
+            "--q0".into(),
+            "0.3,-1.6,1.8,-1.8,-1.57,0".into(),
+            "--goal".into(),
+            "0.3,0.3,0.3".into(),
+            "--rbar".into(),
+            "-1".into(),
+        ],
+        vec![
+            "move".into(),
+            "--robot".into(),
+            urdf("ur5e"),
+            "--q0".into(),
+            "0.3,-1.6,1.8,-1.8,-1.57,0".into(),
+            "--goal".into(),
+            "0.3,0.3,0.3".into(),
+            "--rbar".into(),
+            "fast".into(),
+        ],
+    ];
+    for args in cases {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, out, err) = tangent(&a, "");
+        assert_eq!(code, 2, "{args:?}: {out} {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.starts_with("tangent: "), "{err}");
+    }
+}
+
+#[test]
+fn robot_info_reports_the_chain_and_a_certified_workspace() {
+    let (code, out, err) = tangent(
+        &["robot", "info", &urdf("planar3r"), "--samples", "100000"],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["chain"]["dof"], 3);
+    assert_eq!(v["chain"]["tip"], "tip");
+    assert_eq!(v["joints"][0]["limits"]["velocity"], 2.0);
+    let ball = &v["workspace"]["inner_ball"];
+    assert!(ball["radius"].as_f64().unwrap() > 0.3);
+    assert_eq!(ball["plane_normal"][2].as_f64().unwrap().abs(), 1.0);
+    assert_eq!(ball["certified_points"], 256);
+}

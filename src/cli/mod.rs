@@ -2,6 +2,7 @@
 //! binary (`src/main.rs`) only parses arguments and reports errors.
 
 mod bench;
+pub mod robot;
 mod solve;
 mod trajectory;
 
@@ -61,6 +62,68 @@ pub enum Command {
         #[arg(long, default_value_t = 2.0)]
         rate: f64,
     },
+    /// Robot model commands.
+    Robot {
+        /// What to do with the model.
+        #[command(subcommand)]
+        command: RobotCommand,
+    },
+    /// Forward kinematics: JSON lines {"q":[..]} in, {"position":[x,y,z],
+    /// "orientation":[qx,qy,qz,qw]} out (error records as in `solve`).
+    Fk {
+        #[command(flatten)]
+        chain: ChainArgs,
+        /// Input file (default: standard input).
+        file: Option<PathBuf>,
+    },
+    /// Inverse kinematics: JSON lines {"position":[..], "orientation":[qx,qy,qz,qw]
+    /// (optional: free if absent), "seed":[..] (optional)} in, {"q":[..],
+    /// "status":..} out. Exit status 1 if a line fails or does not converge.
+    Ik {
+        #[command(flatten)]
+        chain: ChainArgs,
+        /// Input file (default: standard input).
+        file: Option<PathBuf>,
+    },
+    /// Plan a minimum-time move of the tip from joint configuration q0 to a
+    /// Cartesian goal, follow it in joint space and check the joint limits.
+    /// Prints a JSON summary; exit status 1 if a joint limit is violated.
+    Move {
+        #[command(flatten)]
+        chain: ChainArgs,
+        /// Start joint configuration (rad or m), comma-separated.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_hyphen_values = true,
+            required = true
+        )]
+        q0: Vec<f64>,
+        /// Goal position of the tip in the base frame (m), comma-separated.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_hyphen_values = true,
+            required = true
+        )]
+        goal: Vec<f64>,
+        /// Start velocity of the tip (m/s), comma-separated (default: rest).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        v0: Option<Vec<f64>>,
+        /// Acceleration bound (m/s^2), or `auto` for the largest that keeps
+        /// every joint within its limits.
+        #[arg(long, default_value = "auto", allow_hyphen_values = true)]
+        rbar: String,
+        /// Samples per second of the joint trajectory.
+        #[arg(long, default_value_t = 1000.0)]
+        rate: f64,
+        /// Let the tip's orientation move freely (default: hold it).
+        #[arg(long)]
+        free_orientation: bool,
+        /// Write the joint trajectory here as CSV (t, q, qd, qdd per joint).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Time the solver on seeded random 3-D moves (w0, z0 uniform in [-1, 1]^3,
     /// rbar = 2, splitmix64) and print one JSON object.
     Bench {
@@ -71,6 +134,39 @@ pub enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+}
+
+/// Robot model subcommands.
+#[derive(Debug, Subcommand)]
+pub enum RobotCommand {
+    /// Print links, joints, limits, the chain and a workspace estimate as JSON.
+    Info {
+        /// The URDF file.
+        urdf: PathBuf,
+        /// Base link of the chain (default: the root link).
+        #[arg(long)]
+        base: Option<String>,
+        /// Tip link of the chain (default: the deepest leaf link).
+        #[arg(long)]
+        tip: Option<String>,
+        /// Joint-space samples for the workspace estimate.
+        #[arg(long, default_value_t = 1_000_000)]
+        samples: usize,
+    },
+}
+
+/// The robot and chain options shared by `fk`, `ik` and `move`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ChainArgs {
+    /// The URDF file.
+    #[arg(long)]
+    pub robot: PathBuf,
+    /// Base link of the chain (default: the root link).
+    #[arg(long)]
+    pub base: Option<String>,
+    /// Tip link of the chain (default: the deepest leaf link).
+    #[arg(long)]
+    pub tip: Option<String>,
 }
 
 /// Errors that end a command (usage or I/O); printed on one line.
@@ -94,6 +190,9 @@ pub enum CliError {
     /// An argument is out of range.
     #[error("{0}")]
     Argument(String),
+    /// The robot model could not be loaded or used.
+    #[error("{0}")]
+    Robot(#[from] crate::RobotError),
 }
 
 /// Runs a parsed command; returns the exit status.
@@ -102,5 +201,55 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::Solve { file, threads } => solve::run(file.as_deref(), threads),
         Command::Trajectory { w0, z0, rbar, rate } => trajectory::run(&w0, &z0, rbar, rate),
         Command::Bench { n, seed } => bench::run(n, seed),
+        Command::Robot {
+            command:
+                RobotCommand::Info {
+                    urdf,
+                    base,
+                    tip,
+                    samples,
+                },
+        } => robot::info(&urdf, base.as_deref(), tip.as_deref(), samples),
+        Command::Fk { chain, file } => robot::fk(
+            &chain.robot,
+            chain.base.as_deref(),
+            chain.tip.as_deref(),
+            file.as_deref(),
+        ),
+        Command::Ik { chain, file } => robot::ik(
+            &chain.robot,
+            chain.base.as_deref(),
+            chain.tip.as_deref(),
+            file.as_deref(),
+        ),
+        Command::Move {
+            chain,
+            q0,
+            goal,
+            v0,
+            rbar,
+            rate,
+            free_orientation,
+            out,
+        } => {
+            let rbar = match rbar.as_str() {
+                "auto" => None,
+                s => Some(s.parse::<f64>().map_err(|_| {
+                    CliError::Argument(format!("--rbar must be a number or `auto`, got {s}"))
+                })?),
+            };
+            robot::run_move(&robot::MoveArgs {
+                urdf: &chain.robot,
+                base: chain.base.as_deref(),
+                tip: chain.tip.as_deref(),
+                q0: &q0,
+                goal: &goal,
+                v0: v0.as_deref(),
+                rbar,
+                rate,
+                hold: !free_orientation,
+                out: out.as_deref(),
+            })
+        }
     }
 }

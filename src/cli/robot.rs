@@ -1,0 +1,395 @@
+//! `tangent robot info`, `tangent fk`, `tangent ik` and `tangent move`: the
+//! robot commands. `fk` and `ik` stream JSON lines like `tangent solve`: a
+//! bad line yields an error record and the rest goes on.
+
+use super::{CliError, EXIT_OK, EXIT_RECORD_ERRORS};
+use crate::format::{error_line, parse_fk, parse_ik, JointsRecord, PoseRecord};
+use crate::robot::ik::{self, IkOptions, IkStatus, Target};
+use crate::robot::motion::{follow, JointTrajectory, LimitReport, Orientation, Violation};
+use crate::robot::rbar::{max_rbar, RbarOptions};
+use crate::robot::workspace::WorkspaceOptions;
+use crate::robot::{Chain, Robot, Workspace};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use serde::Serialize;
+use serde_json::{json, Value};
+use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::path::Path;
+
+/// Loads the model and the chain from `base` (default: the root) to `tip`
+/// (default: the deepest leaf).
+pub fn load_chain(
+    urdf: &Path,
+    base: Option<&str>,
+    tip: Option<&str>,
+) -> Result<(Robot, Chain), CliError> {
+    let robot = Robot::from_file(urdf)?;
+    let base = base.unwrap_or(robot.root_name()).to_string();
+    let tip = match tip {
+        Some(t) => t.to_string(),
+        None => robot.default_tip()?.to_string(),
+    };
+    let chain = robot.chain(&base, &tip)?;
+    Ok((robot, chain))
+}
+
+fn limits_json(l: &crate::robot::Limits) -> Value {
+    // Infinite limits (not given) are written as null.
+    let f = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
+    json!({
+        "lower": f(l.lower), "upper": f(l.upper), "velocity": f(l.velocity),
+        "acceleration": f(l.acceleration), "jerk": f(l.jerk), "effort": f(l.effort),
+    })
+}
+
+/// `tangent robot info`: the model, its chain and a workspace estimate, as
+/// one JSON object.
+pub(super) fn info(
+    urdf: &Path,
+    base: Option<&str>,
+    tip: Option<&str>,
+    samples: usize,
+) -> Result<u8, CliError> {
+    let (robot, chain) = load_chain(urdf, base, tip)?;
+    let ws = Workspace::estimate(
+        &chain,
+        &WorkspaceOptions {
+            samples,
+            ..WorkspaceOptions::default()
+        },
+    )?;
+    let joints: Vec<Value> = robot
+        .joints
+        .iter()
+        .map(|j| {
+            json!({
+                "name": j.name,
+                "type": j.kind.name(),
+                "parent": robot.links[j.parent].name,
+                "child": robot.links[j.child].name,
+                "axis": j.axis.as_slice(),
+                "limits": limits_json(&j.limits),
+            })
+        })
+        .collect();
+    let links: Vec<Value> = robot
+        .links
+        .iter()
+        .map(|l| json!({"name": l.name, "collision_shapes": l.collisions.len()}))
+        .collect();
+    let out = json!({
+        "name": robot.name,
+        "root": robot.root_name(),
+        "links": links,
+        "joints": joints,
+        "chain": {
+            "base": chain.base(),
+            "tip": chain.tip(),
+            "dof": chain.dof(),
+            "joints": chain.joints().iter().map(|j| j.name.as_str()).collect::<Vec<_>>(),
+        },
+        "workspace": {
+            "samples": ws.samples,
+            "min": ws.min.as_slice(),
+            "max": ws.max.as_slice(),
+            "max_reach": ws.max_reach,
+            "inner_ball": {
+                "center": ws.center.as_slice(),
+                "radius": ws.radius,
+                "plane_normal": ws.normal.map(|n| n.as_slice().to_vec()),
+                "coverage": ws.coverage,
+                "certified_points": ws.certified_points,
+            },
+        },
+    });
+    let mut w = std::io::stdout().lock();
+    serde_json::to_writer_pretty(&mut w, &out).map_err(std::io::Error::from)?;
+    writeln!(w)?;
+    Ok(EXIT_OK)
+}
+
+fn input(file: Option<&Path>) -> Result<(String, Box<dyn BufRead>), CliError> {
+    let name = file.map_or_else(|| "<stdin>".to_string(), |p| p.display().to_string());
+    let reader: Box<dyn BufRead> = match file {
+        Some(p) => Box::new(BufReader::new(std::fs::File::open(p).map_err(
+            |source| CliError::Read {
+                path: name.clone(),
+                source,
+            },
+        )?)),
+        None => Box::new(BufReader::new(std::io::stdin().lock())),
+    };
+    Ok((name, reader))
+}
+
+/// Runs `line_fn` on every line of the input; returns the exit status.
+fn stream(
+    file: Option<&Path>,
+    mut line_fn: impl FnMut(&str) -> (String, bool),
+) -> Result<u8, CliError> {
+    let (name, reader) = input(file)?;
+    let mut out = BufWriter::new(std::io::stdout().lock());
+    let mut any_error = false;
+    for line in reader.lines() {
+        let line = line.map_err(|source| CliError::Read {
+            path: name.clone(),
+            source,
+        })?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let (text, failed) = line_fn(&line);
+        any_error |= failed;
+        out.write_all(text.as_bytes())?;
+        out.write_all(b"\n")?;
+    }
+    out.flush()?;
+    Ok(if any_error {
+        EXIT_RECORD_ERRORS
+    } else {
+        EXIT_OK
+    })
+}
+
+fn to_json<T: Serialize>(v: &T) -> String {
+    serde_json::to_string(v).unwrap_or_else(|e| error_line(None, "internal", e.to_string()))
+}
+
+/// One `tangent fk` line.
+pub fn fk_line(chain: &Chain, line: &str) -> (String, bool) {
+    let rec = match parse_fk(line) {
+        Ok(r) => r,
+        Err((id, e)) => return (error_line(id, e.kind(), e.to_string()), true),
+    };
+    match chain.fk(&rec.q) {
+        Ok(pose) => {
+            let p = pose.translation.vector;
+            let q = pose.rotation.coords; // (x, y, z, w)
+            (
+                to_json(&PoseRecord {
+                    id: rec.id,
+                    position: [p.x, p.y, p.z],
+                    orientation: [q.x, q.y, q.z, q.w],
+                }),
+                false,
+            )
+        }
+        Err(e) => (error_line(rec.id, e.kind(), e.to_string()), true),
+    }
+}
+
+/// One `tangent ik` line; a target that does not converge is a result with
+/// status `not_converged` and counts as a failure for the exit status.
+pub fn ik_line(chain: &Chain, line: &str) -> (String, bool) {
+    let rec = match parse_ik(line) {
+        Ok(r) => r,
+        Err((id, e)) => return (error_line(id, e.kind(), e.to_string()), true),
+    };
+    let fail = |kind, message: String| (error_line(rec.id.clone(), kind, message), true);
+    let [x, y, z] = match rec.position.as_slice() {
+        [x, y, z] => [*x, *y, *z],
+        other => {
+            return fail(
+                "invalid_field",
+                format!(
+                    "field \"position\": expected 3 numbers, got {}",
+                    other.len()
+                ),
+            )
+        }
+    };
+    let target = match &rec.orientation {
+        None => Target::Position(Vector3::new(x, y, z)),
+        Some(o) => match unit_quaternion(o) {
+            Ok(q) => Target::Pose(Isometry3::from_parts(Translation3::new(x, y, z), q)),
+            Err(m) => return fail("invalid_field", m),
+        },
+    };
+    match ik::solve(chain, &target, rec.seed.as_deref(), &IkOptions::default()) {
+        Ok(sol) => (
+            to_json(&JointsRecord {
+                id: rec.id.clone(),
+                q: sol.q,
+                status: sol.status.name(),
+                position_error: sol.position_error,
+                orientation_error: sol.orientation_error,
+                iterations: sol.iterations,
+            }),
+            sol.status != IkStatus::Converged,
+        ),
+        Err(e) => fail(e.kind(), e.to_string()),
+    }
+}
+
+/// A unit quaternion from `[x, y, z, w]` (normalized; zero or non-finite
+/// is an error).
+fn unit_quaternion(o: &[f64]) -> Result<UnitQuaternion<f64>, String> {
+    match o {
+        [x, y, z, w] => {
+            let q = Quaternion::new(*w, *x, *y, *z);
+            let n = q.norm();
+            if n.is_finite() && n > 0.0 {
+                Ok(UnitQuaternion::from_quaternion(q))
+            } else {
+                Err(format!("field \"orientation\": not a rotation (norm {n})"))
+            }
+        }
+        other => Err(format!(
+            "field \"orientation\": expected 4 numbers [x, y, z, w], got {}",
+            other.len()
+        )),
+    }
+}
+
+pub(super) fn fk(
+    urdf: &Path,
+    base: Option<&str>,
+    tip: Option<&str>,
+    file: Option<&Path>,
+) -> Result<u8, CliError> {
+    let (_, chain) = load_chain(urdf, base, tip)?;
+    stream(file, |line| fk_line(&chain, line))
+}
+
+pub(super) fn ik(
+    urdf: &Path,
+    base: Option<&str>,
+    tip: Option<&str>,
+    file: Option<&Path>,
+) -> Result<u8, CliError> {
+    let (_, chain) = load_chain(urdf, base, tip)?;
+    stream(file, |line| ik_line(&chain, line))
+}
+
+/// Arguments of `tangent move`.
+#[derive(Debug, Clone)]
+pub struct MoveArgs<'a> {
+    /// The URDF.
+    pub urdf: &'a Path,
+    /// Base link.
+    pub base: Option<&'a str>,
+    /// Tip link.
+    pub tip: Option<&'a str>,
+    /// Start configuration.
+    pub q0: &'a [f64],
+    /// Goal position of the tip (base frame).
+    pub goal: &'a [f64],
+    /// Start velocity of the tip.
+    pub v0: Option<&'a [f64]>,
+    /// Acceleration bound; `None` finds the largest within the joint limits.
+    pub rbar: Option<f64>,
+    /// Sample rate (Hz).
+    pub rate: f64,
+    /// Hold the start orientation (else free).
+    pub hold: bool,
+    /// CSV output for the joint trajectory.
+    pub out: Option<&'a Path>,
+}
+
+fn vec3(field: &str, v: &[f64]) -> Result<Vector3<f64>, CliError> {
+    match v {
+        [x, y, z] => Ok(Vector3::new(*x, *y, *z)),
+        _ => Err(CliError::Argument(format!(
+            "--{field} needs 3 comma-separated numbers, got {}",
+            v.len()
+        ))),
+    }
+}
+
+fn violation_json(v: &Violation) -> Value {
+    json!({"t": v.t, "joint": v.name, "limit_kind": v.kind.name(), "value": v.value, "limit": v.limit})
+}
+
+fn report_json(r: &LimitReport) -> Value {
+    json!({
+        "ok": r.ok(),
+        "first_violation": r.first_violation.as_ref().map(violation_json),
+        "peak": r.peak.as_ref().map(|(v, ratio)| {
+            let mut j = violation_json(v);
+            j["ratio"] = json!(ratio);
+            j
+        }),
+    })
+}
+
+/// `tangent move`: plans a move of the tip, follows it in joint space and
+/// checks the joint limits; prints a JSON summary and writes the joint
+/// trajectory as CSV. Exit status 1 when a limit is violated.
+pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
+    if !(a.rate > 0.0 && a.rate.is_finite() && a.rate <= 1e6) {
+        return Err(CliError::Argument(format!(
+            "--rate must be in (0, 1e6] Hz, got {}",
+            a.rate
+        )));
+    }
+    let (_, chain) = load_chain(a.urdf, a.base, a.tip)?;
+    chain.check_joints("q0", a.q0)?;
+    let goal = vec3("goal", a.goal)?;
+    let v0 = a.v0.map_or(Ok(Vector3::zeros()), |v| vec3("v0", v))?;
+    let orientation = if a.hold {
+        Orientation::Hold
+    } else {
+        Orientation::Free
+    };
+    let p0 = chain.fk(a.q0)?.translation.vector;
+    let (rbar, binding, evaluations) = match a.rbar {
+        Some(r) => (r, None, 1),
+        None => {
+            let found = max_rbar(
+                &chain,
+                a.q0,
+                &v0,
+                &goal,
+                orientation,
+                &RbarOptions::default(),
+            )?;
+            (found.rbar, found.binding, found.evaluations)
+        }
+    };
+    let plan = crate::solve(&(p0 - goal), &v0, rbar).map_err(crate::RobotError::from)?;
+    if plan.t_final() * a.rate > 1e8 {
+        return Err(CliError::Argument(format!(
+            "{} samples requested (T = {} s at {} Hz); lower --rate",
+            plan.t_final() * a.rate,
+            plan.t_final(),
+            a.rate
+        )));
+    }
+    let traj: JointTrajectory = follow(&chain, &plan, &goal, a.q0, orientation, a.rate)?;
+    let report = traj.check_limits(&chain);
+    if let Some(path) = a.out {
+        let file = std::fs::File::create(path).map_err(|source| CliError::Read {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let mut w = BufWriter::new(file);
+        traj.write_csv(&mut w)?;
+        w.flush()?;
+    }
+    let last = traj.len() - 1;
+    let summary = json!({
+        "robot": a.urdf.display().to_string(),
+        "chain": {"base": chain.base(), "tip": chain.tip()},
+        "start": p0.as_slice(),
+        "goal": goal.as_slice(),
+        "rbar": rbar,
+        "rbar_from_limits": a.rbar.is_none(),
+        "binding_above_rbar": binding.as_ref().map(violation_json),
+        "plans_evaluated": evaluations,
+        "T": plan.t_final(),
+        "samples": traj.len(),
+        "rate_hz": a.rate,
+        "q_final": traj.q_at(last),
+        "max_position_error": traj.max_position_error,
+        "max_orientation_error": traj.max_orientation_error,
+        "limits": report_json(&report),
+        "trajectory_csv": a.out.map(|p| p.display().to_string()),
+    });
+    let mut w = std::io::stdout().lock();
+    serde_json::to_writer_pretty(&mut w, &summary).map_err(std::io::Error::from)?;
+    writeln!(w)?;
+    Ok(if report.ok() {
+        EXIT_OK
+    } else {
+        EXIT_RECORD_ERRORS
+    })
+}
