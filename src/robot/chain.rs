@@ -47,6 +47,12 @@ pub struct Chain {
     joints: Vec<ChainJoint>,
     tip_offset: IsometryMatrix3<f64>,
     length_scale: f64,
+    /// Per joint: the origin's rotation is exactly the identity (skipped).
+    unrotated: Vec<bool>,
+    /// Per joint: `Some(sign)` when the axis is `sign * z` (the usual URDF
+    /// and DH choice), which makes the rotation and the base-frame axis
+    /// cheaper.
+    z_axis: Vec<Option<f64>>,
 }
 
 /// Frames of a chain at one configuration: the data that the pose, the
@@ -130,12 +136,22 @@ impl Chain {
             .map(|j| j.origin.translation.vector.norm())
             .sum::<f64>()
             + pending.translation.vector.norm();
+        let unrotated = joints
+            .iter()
+            .map(|j| *j.origin.rotation.matrix() == Matrix3::identity())
+            .collect();
+        let z_axis = joints
+            .iter()
+            .map(|j| (j.axis.x == 0.0 && j.axis.y == 0.0).then_some(j.axis.z.signum()))
+            .collect();
         Ok(Chain {
             base: base.to_string(),
             tip: tip.to_string(),
             joints,
             tip_offset: pending,
             length_scale,
+            unrotated,
+            z_axis,
         })
     }
 
@@ -210,14 +226,22 @@ impl Chain {
         let mut pos = Vector3::zeros();
         for (i, (joint, &qi)) in self.joints.iter().zip(q).enumerate() {
             pos += rot * joint.origin.translation.vector;
-            rot *= joint.origin.rotation.matrix();
-            let axis = rot * joint.axis.into_inner();
+            if !self.unrotated[i] {
+                rot *= joint.origin.rotation.matrix();
+            }
+            let z = self.z_axis[i];
+            let axis = match z {
+                Some(sign) => rot.column(2) * sign,
+                None => rot * joint.axis.into_inner(),
+            };
             k.axes[i] = axis;
             k.origins[i] = pos;
             if joint.is_prismatic() {
                 pos += axis * qi;
+            } else if let Some(sign) = z {
+                rotate_about_z(&mut rot, sign * qi);
             } else {
-                rot = rotate_about(&rot, &joint.axis, qi);
+                rot *= Rotation3::from_axis_angle(&joint.axis, qi).matrix();
             }
         }
         pos += rot * self.tip_offset.translation.vector;
@@ -263,22 +287,14 @@ impl Chain {
     }
 }
 
-/// `rot * R(axis, angle)`, with a fast path for the z axis (the usual URDF
-/// and DH choice).
+/// `rot <- rot * Rz(angle)`: only the first two columns change.
 #[inline]
-fn rotate_about(rot: &Matrix3<f64>, axis: &Unit<Vector3<f64>>, angle: f64) -> Matrix3<f64> {
+fn rotate_about_z(rot: &mut Matrix3<f64>, angle: f64) {
     let (s, c) = angle.sin_cos();
-    if axis.x == 0.0 && axis.y == 0.0 {
-        let s = s * axis.z.signum();
-        let c0 = rot.column(0).into_owned();
-        let c1 = rot.column(1).into_owned();
-        let mut out = *rot;
-        out.set_column(0, &(c0 * c + c1 * s));
-        out.set_column(1, &(c1 * c - c0 * s));
-        out
-    } else {
-        rot * Rotation3::from_axis_angle(axis, angle).matrix()
-    }
+    let c0 = rot.column(0).into_owned();
+    let c1 = rot.column(1).into_owned();
+    rot.set_column(0, &(c0 * c + c1 * s));
+    rot.set_column(1, &(c1 * c - c0 * s));
 }
 
 fn to_matrix(iso: &Isometry3<f64>) -> IsometryMatrix3<f64> {

@@ -15,7 +15,7 @@ use super::chain::{Chain, Kinematics, TaskRows};
 use crate::error::RobotError;
 use crate::rng::SplitMix64;
 use crate::tolerances;
-use nalgebra::{Isometry3, Matrix3, Matrix6, Rotation3, Vector3, Vector6};
+use nalgebra::{Cholesky, Isometry3, Matrix3, Matrix6, Rotation3, Vector3, Vector6, U6};
 use std::f64::consts::PI;
 
 /// What the tip should reach.
@@ -134,11 +134,24 @@ pub struct IkSolution {
 /// Position error and rotation-vector orientation error (base frame) of the
 /// tip in `k` relative to `target`.
 pub fn errors(target: &Target, k: &Kinematics) -> (Vector3<f64>, Vector3<f64>) {
-    let ep = target.position() - k.position();
-    let eo = match target {
-        Target::Position(_) => Vector3::zeros(),
-        Target::Pose(iso) => rotation_error(&iso.rotation.to_rotation_matrix(), &k.tip.rotation),
-    };
+    match target {
+        Target::Position(p) => pose_errors(p, None, k),
+        Target::Pose(iso) => pose_errors(
+            &iso.translation.vector,
+            Some(&iso.rotation.to_rotation_matrix()),
+            k,
+        ),
+    }
+}
+
+/// [`errors`] for a target position and, if given, rotation.
+pub fn pose_errors(
+    position: &Vector3<f64>,
+    rotation: Option<&Rotation3<f64>>,
+    k: &Kinematics,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let ep = position - k.position();
+    let eo = rotation.map_or_else(Vector3::zeros, |r| rotation_error(r, &k.tip.rotation));
     (ep, eo)
 }
 
@@ -377,11 +390,16 @@ fn scale_orientation(a: &mut Matrix6<f64>, s: f64, rows: TaskRows) {
 /// `(A + mu I)^{-1} r` by Cholesky; `None` if `A + mu I` is not positive
 /// definite in floating point.
 pub(crate) fn damped_solve(a: &Matrix6<f64>, r: &Vector6<f64>, mu: f64) -> Option<Vector6<f64>> {
+    damped_factor(a, mu).map(|c| c.solve(r))
+}
+
+/// The Cholesky factor of `A + mu I`, if it is positive definite.
+pub(crate) fn damped_factor(a: &Matrix6<f64>, mu: f64) -> Option<Cholesky<f64, U6>> {
     let mut m = *a;
     for i in 0..6 {
         m[(i, i)] += mu;
     }
-    m.cholesky().map(|c| c.solve(r))
+    m.cholesky()
 }
 
 /// The rotation vector (axis times angle, base frame) that turns `from`

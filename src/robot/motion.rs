@@ -19,11 +19,11 @@
 //! acceleration is bounded and it starts and ends at rest, like the plan.
 
 use super::chain::{Chain, Kinematics, TaskRows};
-use super::ik::{damped_solve, errors, rotation_error, Target};
+use super::ik::{damped_factor, pose_errors, rotation_error};
 use crate::error::RobotError;
 use crate::solver::Solution;
 use crate::tolerances;
-use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Cholesky, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6, U6};
 
 /// How the tip's orientation moves along a plan.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,6 +54,9 @@ pub struct JointTrajectory {
     pub max_position_error: f64,
     /// Largest orientation error over the samples (rad).
     pub max_orientation_error: f64,
+    /// Newton steps taken over all samples (0 for a sample whose prediction
+    /// was already within the tolerance).
+    pub newton_steps: usize,
 }
 
 /// Which joint limit.
@@ -163,25 +166,19 @@ impl JointTrajectory {
     /// acceleration limits (infinite limits never bind).
     pub fn check_limits(&self, chain: &Chain) -> LimitReport {
         let n = self.dof();
-        let mut first: Option<Violation> = None;
-        let mut peak: Option<(Violation, f64)> = None;
-        for (i, &t) in self.times.iter().enumerate() {
+        // (sample, joint, kind, value, limit); names are filled in at the end.
+        type Hit = (usize, usize, LimitKind, f64, f64);
+        let mut first: Option<Hit> = None;
+        let mut peak: Option<(Hit, f64)> = None;
+        for i in 0..self.len() {
             for (j, joint) in chain.joints().iter().enumerate() {
                 let l = &joint.limits;
                 let at = i * n + j;
-                let make = |kind, value, limit| Violation {
-                    t,
-                    joint: j,
-                    name: joint.name.clone(),
-                    kind,
-                    value,
-                    limit,
-                };
                 let q = self.q[at];
-                let pos = if q < l.lower {
-                    Some(make(LimitKind::Position, q, l.lower))
+                let mut found = if q < l.lower {
+                    Some((i, j, LimitKind::Position, q, l.lower))
                 } else if q > l.upper {
-                    Some(make(LimitKind::Position, q, l.upper))
+                    Some((i, j, LimitKind::Position, q, l.upper))
                 } else {
                     None
                 };
@@ -189,15 +186,14 @@ impl JointTrajectory {
                     (LimitKind::Velocity, self.qd[at], l.velocity),
                     (LimitKind::Acceleration, self.qdd[at], l.acceleration),
                 ];
-                let mut found = pos;
                 for (kind, v, lim) in rates {
                     if lim.is_finite() {
                         let ratio = v.abs() / lim;
-                        if peak.as_ref().is_none_or(|(_, r)| ratio > *r) {
-                            peak = Some((make(kind, v, lim), ratio));
+                        if peak.is_none_or(|(_, r)| ratio > r) {
+                            peak = Some(((i, j, kind, v, lim), ratio));
                         }
                         if found.is_none() && v.abs() > lim {
-                            found = Some(make(kind, v, lim));
+                            found = Some((i, j, kind, v, lim));
                         }
                     }
                 }
@@ -206,9 +202,17 @@ impl JointTrajectory {
                 }
             }
         }
+        let make = |(i, j, kind, value, limit): Hit| Violation {
+            t: self.times[i],
+            joint: j,
+            name: chain.joints()[j].name.clone(),
+            kind,
+            value,
+            limit,
+        };
         LimitReport {
-            first_violation: first,
-            peak,
+            first_violation: first.map(make),
+            peak: peak.map(|(h, r)| (make(h), r)),
         }
     }
 
@@ -246,6 +250,9 @@ struct Turn {
 
 impl Turn {
     fn at(&self, t: f64, tf: f64) -> (Rotation3<f64>, Vector3<f64>, Vector3<f64>) {
+        if self.total == Vector3::zeros() {
+            return (self.start, Vector3::zeros(), Vector3::zeros());
+        }
         let (s, ds, dds) = if tf > 0.0 {
             let tau = (t / tf).clamp(0.0, 1.0);
             if tau <= 0.5 {
@@ -274,14 +281,15 @@ struct Resolver {
 }
 
 impl Resolver {
-    /// `(J J^T + mu I)^{-1} r` with `mu = 0` unless `J J^T` is singular in
-    /// floating point, then the smallest damping that factors.
-    fn solve(&self, a: &nalgebra::Matrix6<f64>, r: &Vector6<f64>) -> Vector6<f64> {
+    /// The Cholesky factor of `J J^T + mu I` with `mu = 0` unless `J J^T`
+    /// is singular in floating point, then the smallest damping that
+    /// factors.
+    fn factor(a: &Matrix6<f64>) -> Cholesky<f64, U6> {
         let mut mu = 0.0;
         let scale = a.trace().max(f64::MIN_POSITIVE);
         loop {
-            if let Some(y) = damped_solve(a, r, mu) {
-                return y;
+            if let Some(c) = damped_factor(a, mu) {
+                return c;
             }
             mu = if mu == 0.0 { 1e-14 * scale } else { mu * 10.0 };
         }
@@ -297,8 +305,8 @@ impl Resolver {
         qd: &mut [f64],
         qdd: &mut [f64],
     ) {
-        let a = self.k.jjt(rows);
-        let y = self.solve(&a, &mask(rows, *xd));
+        let a = Self::factor(&self.k.jjt(rows));
+        let y = a.solve(&mask(rows, *xd));
         self.k.jt_mul(rows, &y, qd);
         self.k.jacobian_rate_into(qd, &mut self.rate_cols);
         // u = J'^T y; bias = J' q'.
@@ -315,7 +323,7 @@ impl Resolver {
             bias.fixed_rows_mut::<3>(3).axpy(qd[i], w, 1.0);
         }
         let ju = self.k.twist(&self.u);
-        let z = self.solve(&a, &mask(rows, xdd - bias - ju));
+        let z = a.solve(&mask(rows, xdd - bias - ju));
         self.k.jt_mul(rows, &z, &mut self.tmp);
         for ((o, &u), &t) in qdd.iter_mut().zip(&self.u).zip(&self.tmp) {
             *o = u + t;
@@ -398,6 +406,7 @@ pub fn follow(
         qdd: Vec::with_capacity(expected * n),
         max_position_error: 0.0,
         max_orientation_error: 0.0,
+        newton_steps: 0,
     };
     let mut q = q0.to_vec();
     let mut qd = vec![0.0; n];
@@ -423,27 +432,21 @@ pub fn follow(
         }
         last_t = s.t;
         qdd_prev.copy_from_slice(&qdd);
-        let target = match rows {
-            TaskRows::Position => Target::Position(goal + s.position),
-            TaskRows::Pose => Target::Pose(Isometry3::from_parts(
-                Translation3::from(goal + s.position),
-                UnitQuaternion::from_rotation_matrix(&rot),
-            )),
-        };
+        let position = goal + s.position;
+        let rotation = (rows == TaskRows::Pose).then_some(&rot);
         // Newton on the pose.
         let mut iteration = 0;
         let (ep, eo) = loop {
             chain.kinematics_into(&q, &mut res.k);
-            let (ep, eo) = errors(&target, &res.k);
+            let (ep, eo) = pose_errors(&position, rotation, &res.k);
             let converged =
                 ep.norm() <= tolerances::IK_POSITION && eo.norm() <= tolerances::IK_ORIENTATION;
             if converged || iteration == tolerances::TRACKING_ITERATIONS {
                 break (ep.norm(), eo.norm());
             }
             iteration += 1;
-            let a = res.k.jjt(rows);
             let e = Vector6::new(ep.x, ep.y, ep.z, eo.x, eo.y, eo.z);
-            let y = res.solve(&a, &mask(rows, e));
+            let y = Resolver::factor(&res.k.jjt(rows)).solve(&mask(rows, e));
             res.k.jt_mul(rows, &y, &mut dq);
             for (v, d) in q.iter_mut().zip(&dq) {
                 *v += d;
@@ -456,6 +459,7 @@ pub fn follow(
                 orientation_error: eo,
             });
         }
+        out.newton_steps += iteration;
         out.max_position_error = out.max_position_error.max(ep);
         out.max_orientation_error = out.max_orientation_error.max(eo);
         let v = s.velocity;
