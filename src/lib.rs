@@ -10,6 +10,11 @@
 //! which [`solver`] solves by Newton from a tabulated start. The result is a
 //! [`Solution`] with a closed-form trajectory, and [`verify`] checks it.
 //!
+//! [`robot`] is the manipulator side: URDF models, kinematics, inverse
+//! kinematics, the tip's workspace, Cartesian plans turned into joint
+//! trajectories with limit checks, and the largest `rbar` within the joint
+//! limits.
+//!
 //! ```
 //! use nalgebra::Vector3;
 //! tangent::warm_up(); // optional: build the start tables now, not on the first solve
