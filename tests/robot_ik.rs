@@ -3,28 +3,12 @@
 //! middle of the joint ranges (not from the answer) and must return a
 //! configuration whose FK is the target.
 
-use std::f64::consts::PI;
+mod robots_common;
+use robots_common::{chain, random_q};
+
 use tangent::rng::SplitMix64;
 use tangent::robot::ik::{self, IkOptions, IkStatus, Target};
-use tangent::robot::{Chain, Robot};
-
-fn chain(name: &str, base: &str, tip: &str) -> Chain {
-    Robot::from_file(format!(
-        "{}/robots/{name}/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-    .chain(base, tip)
-    .unwrap()
-}
-
-fn random_q(chain: &Chain, rng: &mut SplitMix64) -> Vec<f64> {
-    chain
-        .joints()
-        .iter()
-        .map(|j| rng.uniform(j.limits.lower.max(-PI), j.limits.upper.min(PI)))
-        .collect()
-}
+use tangent::robot::Chain;
 
 /// Runs `n` round trips and returns the success rate; checks every answer
 /// independently with FK and against the limits.

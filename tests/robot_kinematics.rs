@@ -2,26 +2,13 @@
 //! manufacturers' published DH tables, closed-form planar kinematics, and
 //! finite differences.
 
+mod robots_common;
+use robots_common::{random_q, robot};
+
 use nalgebra::{Isometry3, Matrix4, Rotation3, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI};
 use tangent::rng::SplitMix64;
 use tangent::robot::{Chain, Robot};
-
-fn robot(name: &str) -> Robot {
-    Robot::from_file(format!(
-        "{}/robots/{name}/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-}
-
-fn random_q(chain: &Chain, rng: &mut SplitMix64) -> Vec<f64> {
-    chain
-        .joints()
-        .iter()
-        .map(|j| rng.uniform(j.limits.lower.max(-PI), j.limits.upper.min(PI)))
-        .collect()
-}
 
 /// Standard DH: Rz(theta) Tz(d) Tx(a) Rx(alpha).
 fn dh(theta: f64, d: f64, a: f64, alpha: f64) -> Matrix4<f64> {

@@ -4,20 +4,13 @@
 //! scan finds, and the largest feasible `rbar` matches the scaling law of a
 //! rest-to-rest move.
 
+mod robots_common;
+use robots_common::chain;
+
 use nalgebra::{UnitQuaternion, Vector3};
 use tangent::robot::motion::{follow, JointTrajectory, LimitKind, Orientation};
 use tangent::robot::rbar::{max_rbar, RbarOptions};
-use tangent::robot::{Chain, Robot};
-
-fn chain(name: &str, base: &str, tip: &str) -> Chain {
-    Robot::from_file(format!(
-        "{}/robots/{name}/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-    .chain(base, tip)
-    .unwrap()
-}
+use tangent::robot::Chain;
 
 const UR_Q0: [f64; 6] = [0.3, -1.6, 1.8, -1.8, -1.57, 0.0];
 const PANDA_Q0: [f64; 7] = [0.0, -0.5, 0.0, -2.2, 0.0, 1.8, 0.8];

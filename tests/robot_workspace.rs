@@ -1,21 +1,14 @@
 //! The workspace estimate: its conservative inner region must be reachable,
 //! which inverse kinematics checks point by point.
 
+mod robots_common;
+use robots_common::chain;
+
 use nalgebra::Vector3;
 use tangent::rng::SplitMix64;
 use tangent::robot::ik::{self, IkOptions, IkStatus, Target};
 use tangent::robot::workspace::WorkspaceOptions;
-use tangent::robot::{Chain, Robot, Workspace};
-
-fn chain(name: &str, base: &str, tip: &str) -> Chain {
-    Robot::from_file(format!(
-        "{}/robots/{name}/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-    .chain(base, tip)
-    .unwrap()
-}
+use tangent::robot::{Chain, Workspace};
 
 /// Uniform points in the inner ball (or disc), each solved by IK.
 fn inner_points_are_reachable(c: &Chain, ws: &Workspace, n: usize) {

@@ -195,6 +195,25 @@ pub enum CliError {
     Robot(#[from] crate::RobotError),
 }
 
+/// Opens `file` (or standard input) for reading lines; returns the name to
+/// show in errors and the reader.
+pub(crate) fn open_input(
+    file: Option<&std::path::Path>,
+) -> Result<(String, Box<dyn std::io::BufRead>), CliError> {
+    use std::io::BufReader;
+    let name = file.map_or_else(|| "<stdin>".to_string(), |p| p.display().to_string());
+    let reader: Box<dyn std::io::BufRead> = match file {
+        Some(p) => Box::new(BufReader::new(std::fs::File::open(p).map_err(
+            |source| CliError::Read {
+                path: name.clone(),
+                source,
+            },
+        )?)),
+        None => Box::new(BufReader::new(std::io::stdin().lock())),
+    };
+    Ok((name, reader))
+}
+
 /// Runs a parsed command; returns the exit status.
 pub fn run(cli: Cli) -> Result<u8, CliError> {
     match cli.command {
@@ -210,17 +229,19 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                     samples,
                 },
         } => robot::info(&urdf, base.as_deref(), tip.as_deref(), samples),
-        Command::Fk { chain, file } => robot::fk(
+        Command::Fk { chain, file } => robot::stream_chain(
             &chain.robot,
             chain.base.as_deref(),
             chain.tip.as_deref(),
             file.as_deref(),
+            robot::fk_line,
         ),
-        Command::Ik { chain, file } => robot::ik(
+        Command::Ik { chain, file } => robot::stream_chain(
             &chain.robot,
             chain.base.as_deref(),
             chain.tip.as_deref(),
             file.as_deref(),
+            robot::ik_line,
         ),
         Command::Move {
             chain,

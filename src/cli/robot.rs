@@ -12,7 +12,7 @@ use crate::robot::{Chain, Robot, Workspace};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde::Serialize;
 use serde_json::{json, Value};
-use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::io::{BufRead, BufWriter, Write};
 use std::path::Path;
 
 /// Loads the model and the chain from `base` (default: the root) to `tip`
@@ -107,26 +107,12 @@ pub(super) fn info(
     Ok(EXIT_OK)
 }
 
-fn input(file: Option<&Path>) -> Result<(String, Box<dyn BufRead>), CliError> {
-    let name = file.map_or_else(|| "<stdin>".to_string(), |p| p.display().to_string());
-    let reader: Box<dyn BufRead> = match file {
-        Some(p) => Box::new(BufReader::new(std::fs::File::open(p).map_err(
-            |source| CliError::Read {
-                path: name.clone(),
-                source,
-            },
-        )?)),
-        None => Box::new(BufReader::new(std::io::stdin().lock())),
-    };
-    Ok((name, reader))
-}
-
 /// Runs `line_fn` on every line of the input; returns the exit status.
 fn stream(
     file: Option<&Path>,
     mut line_fn: impl FnMut(&str) -> (String, bool),
 ) -> Result<u8, CliError> {
-    let (name, reader) = input(file)?;
+    let (name, reader) = super::open_input(file)?;
     let mut out = BufWriter::new(std::io::stdout().lock());
     let mut any_error = false;
     for line in reader.lines() {
@@ -240,24 +226,17 @@ fn unit_quaternion(o: &[f64]) -> Result<UnitQuaternion<f64>, String> {
     }
 }
 
-pub(super) fn fk(
+/// `tangent fk` and `tangent ik`: loads the chain, then streams `line_fn`
+/// over the input.
+pub(super) fn stream_chain(
     urdf: &Path,
     base: Option<&str>,
     tip: Option<&str>,
     file: Option<&Path>,
+    line_fn: fn(&Chain, &str) -> (String, bool),
 ) -> Result<u8, CliError> {
     let (_, chain) = load_chain(urdf, base, tip)?;
-    stream(file, |line| fk_line(&chain, line))
-}
-
-pub(super) fn ik(
-    urdf: &Path,
-    base: Option<&str>,
-    tip: Option<&str>,
-    file: Option<&Path>,
-) -> Result<u8, CliError> {
-    let (_, chain) = load_chain(urdf, base, tip)?;
-    stream(file, |line| ik_line(&chain, line))
+    stream(file, |line| line_fn(&chain, line))
 }
 
 /// Arguments of `tangent move`.

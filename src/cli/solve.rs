@@ -3,7 +3,7 @@
 
 use super::{CliError, EXIT_OK, EXIT_RECORD_ERRORS};
 use crate::format::{parse_problem, ErrorBody, ErrorRecord, SolutionRecord};
-use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::io::{BufRead, BufWriter, Write};
 use std::path::Path;
 
 /// Lines read, solved in parallel and written per round.
@@ -46,14 +46,10 @@ pub fn solve_line(line: &str) -> (String, bool) {
 }
 
 pub(super) fn run(file: Option<&Path>, threads: Option<usize>) -> Result<u8, CliError> {
-    let name = file.map_or_else(|| "<stdin>".to_string(), |p| p.display().to_string());
+    let (name, input) = super::open_input(file)?;
     let read_err = |source| CliError::Read {
         path: name.clone(),
         source,
-    };
-    let input: Box<dyn BufRead> = match file {
-        Some(p) => Box::new(BufReader::new(std::fs::File::open(p).map_err(read_err)?)),
-        None => Box::new(BufReader::new(std::io::stdin().lock())),
     };
     let threads = threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))

@@ -110,10 +110,21 @@ pub fn max_rbar(
             Err(e) => Err(e),
         }
     };
-    let mut evaluations = 0;
-    let mut eval = |r: f64| {
-        evaluations += 1;
+    let evaluations = std::cell::Cell::new(0);
+    let eval = |r: f64| {
+        evaluations.set(evaluations.get() + 1);
         evaluate(r)
+    };
+    let finish = |rbar: f64, best: Box<(f64, JointTrajectory, LimitReport)>, binding| {
+        let (t_final, trajectory, report) = *best;
+        Ok(RbarResult {
+            rbar,
+            t_final,
+            trajectory,
+            report,
+            binding,
+            evaluations: evaluations.get(),
+        })
     };
     // Bracket: lo feasible, hi infeasible (or hi = highest feasible).
     let mut r = 1.0f64.clamp(options.lowest, options.highest);
@@ -124,14 +135,7 @@ pub fn max_rbar(
             best = f;
             loop {
                 if r >= options.highest {
-                    return Ok(RbarResult {
-                        rbar: lo,
-                        t_final: best.0,
-                        trajectory: best.1,
-                        report: best.2,
-                        binding: None,
-                        evaluations,
-                    });
+                    return finish(lo, best, None);
                 }
                 r = (r * 4.0).min(options.highest);
                 match eval(r)? {
@@ -183,12 +187,5 @@ pub fn max_rbar(
             }
         }
     }
-    Ok(RbarResult {
-        rbar: lo,
-        t_final: best.0,
-        trajectory: best.1,
-        report: best.2,
-        binding,
-        evaluations,
-    })
+    finish(lo, best, binding)
 }

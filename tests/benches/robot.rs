@@ -1,22 +1,15 @@
 //! Criterion benchmarks of the robot side: FK, Jacobian, IK per call, and a
 //! 5 s UR5e move sampled at 1 kHz turned into joints with the limit check.
 
+#[path = "../robots_common/mod.rs"]
+mod robots_common;
+use robots_common::chain;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
 use std::hint::black_box;
 use tangent::robot::ik::{self, IkOptions, Target};
 use tangent::robot::motion::{follow, Orientation};
-use tangent::robot::{Chain, Robot};
-
-fn chain(name: &str, base: &str, tip: &str) -> Chain {
-    Robot::from_file(format!(
-        "{}/robots/{name}/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-    .chain(base, tip)
-    .unwrap()
-}
 
 fn bench_robot(c: &mut Criterion) {
     let ur = chain("ur5e", "base_link", "tool0");
