@@ -217,6 +217,48 @@ fn move_plans_within_the_limits_and_writes_the_joint_trajectory() {
 }
 
 #[test]
+fn move_can_turn_the_tip_to_a_goal_orientation() {
+    let args = [
+        "move",
+        "--robot",
+        &urdf("panda"),
+        "--q0",
+        "0,-0.5,0,-2.2,0,1.8,0.8",
+        "--goal",
+        "0.4,0.1,0.4",
+        "--orientation",
+        "1,0,0,0",
+        "--rbar",
+        "1",
+    ];
+    let (code, out, err) = tangent(&args, "");
+    assert!(code == 0 || code == 1, "{err}");
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let q: Vec<f64> = serde_json::from_value(s["q_final"].clone()).unwrap();
+    let robot = tangent::robot::Robot::from_file(urdf("panda")).unwrap();
+    let chain = robot.chain("panda_link0", "panda_hand_tcp").unwrap();
+    let end = chain.fk(&q).unwrap();
+    let want =
+        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(0.0, 1.0, 0.0, 0.0));
+    assert!(end.rotation.angle_to(&want) < 1e-7);
+    assert!((end.translation.vector - nalgebra::Vector3::new(0.4, 0.1, 0.4)).norm() < 1e-9);
+    let bad = [
+        "move",
+        "--robot",
+        &urdf("panda"),
+        "--q0",
+        "0,-0.5,0,-2.2,0,1.8,0.8",
+        "--goal",
+        "0.4,0.1,0.4",
+        "--orientation",
+        "0,0,0,0",
+    ];
+    let (code, _, err) = tangent(&bad, "");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("orientation"), "{err}");
+}
+
+#[test]
 fn robot_commands_fail_with_one_line_and_status_2() {
     let cases: Vec<Vec<String>> = vec![
         vec!["robot".into(), "info".into(), "/no/such.urdf".into()],

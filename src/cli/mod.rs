@@ -118,8 +118,12 @@ pub enum Command {
         #[arg(long, default_value_t = 1000.0)]
         rate: f64,
         /// Let the tip's orientation move freely (default: hold it).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "orientation")]
         free_orientation: bool,
+        /// Turn the tip to this orientation (unit quaternion x,y,z,w in the
+        /// base frame) over the move (default: hold the start orientation).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        orientation: Option<Vec<f64>>,
         /// Write the joint trajectory here as CSV (t, q, qd, qdd per joint).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -251,6 +255,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             rbar,
             rate,
             free_orientation,
+            orientation,
             out,
         } => {
             let rbar = match rbar.as_str() {
@@ -268,7 +273,8 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                 v0: v0.as_deref(),
                 rbar,
                 rate,
-                hold: !free_orientation,
+                free: free_orientation,
+                orientation: orientation.as_deref(),
                 out: out.as_deref(),
             })
         }

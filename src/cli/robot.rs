@@ -258,8 +258,10 @@ pub struct MoveArgs<'a> {
     pub rbar: Option<f64>,
     /// Sample rate (Hz).
     pub rate: f64,
-    /// Hold the start orientation (else free).
-    pub hold: bool,
+    /// Leave the orientation free.
+    pub free: bool,
+    /// Goal orientation (x, y, z, w); `None` holds the start orientation.
+    pub orientation: Option<&'a [f64]>,
     /// CSV output for the joint trajectory.
     pub out: Option<&'a Path>,
 }
@@ -304,10 +306,10 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
     chain.check_joints("q0", a.q0)?;
     let goal = vec3("goal", a.goal)?;
     let v0 = a.v0.map_or(Ok(Vector3::zeros()), |v| vec3("v0", v))?;
-    let orientation = if a.hold {
-        Orientation::Hold
-    } else {
-        Orientation::Free
+    let orientation = match (a.free, a.orientation) {
+        (true, _) => Orientation::Free,
+        (false, None) => Orientation::Hold,
+        (false, Some(o)) => Orientation::Slerp(unit_quaternion(o).map_err(CliError::Argument)?),
     };
     let p0 = chain.fk(a.q0)?.translation.vector;
     let (rbar, binding, evaluations) = match a.rbar {

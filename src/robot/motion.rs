@@ -282,17 +282,14 @@ struct Resolver {
 
 impl Resolver {
     /// The Cholesky factor of `J J^T + mu I` with `mu = 0` unless `J J^T`
-    /// is singular in floating point, then the smallest damping that
-    /// factors.
-    fn factor(a: &Matrix6<f64>) -> Cholesky<f64, U6> {
-        let mut mu = 0.0;
+    /// is singular in floating point, then the smallest damping (in powers
+    /// of ten from `1e-14` of its trace) that factors; `None` if none does
+    /// (a non-finite Jacobian).
+    fn factor(a: &Matrix6<f64>) -> Option<Cholesky<f64, U6>> {
         let scale = a.trace().max(f64::MIN_POSITIVE);
-        loop {
-            if let Some(c) = damped_factor(a, mu) {
-                return c;
-            }
-            mu = if mu == 0.0 { 1e-14 * scale } else { mu * 10.0 };
-        }
+        std::iter::once(0.0)
+            .chain((0..30).map(|k| 1e-14 * scale * 10f64.powi(k)))
+            .find_map(|mu| damped_factor(a, mu))
     }
 
     /// Joint rates and accelerations for tip twist `xd` and its rate `xdd`
@@ -304,8 +301,8 @@ impl Resolver {
         xdd: &Vector6<f64>,
         qd: &mut [f64],
         qdd: &mut [f64],
-    ) {
-        let a = Self::factor(&self.k.jjt(rows));
+    ) -> Option<()> {
+        let a = Self::factor(&self.k.jjt(rows))?;
         let y = a.solve(&mask(rows, *xd));
         self.k.jt_mul(rows, &y, qd);
         self.k.jacobian_rate_into(qd, &mut self.rate_cols);
@@ -328,6 +325,7 @@ impl Resolver {
         for ((o, &u), &t) in qdd.iter_mut().zip(&self.u).zip(&self.tmp) {
             *o = u + t;
         }
+        Some(())
     }
 }
 
@@ -446,7 +444,10 @@ pub fn follow(
             }
             iteration += 1;
             let e = Vector6::new(ep.x, ep.y, ep.z, eo.x, eo.y, eo.z);
-            let y = Resolver::factor(&res.k.jjt(rows)).solve(&mask(rows, e));
+            let Some(a) = Resolver::factor(&res.k.jjt(rows)) else {
+                break (ep.norm(), eo.norm());
+            };
+            let y = a.solve(&mask(rows, e));
             res.k.jt_mul(rows, &y, &mut dq);
             for (v, d) in q.iter_mut().zip(&dq) {
                 *v += d;
@@ -466,7 +467,13 @@ pub fn follow(
         let a = s.acceleration;
         let xd = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
         let xdd = Vector6::new(a.x, a.y, a.z, dw.x, dw.y, dw.z);
-        res.rates(rows, &xd, &xdd, &mut qd, &mut qdd);
+        if res.rates(rows, &xd, &xdd, &mut qd, &mut qdd).is_none() {
+            return Err(RobotError::TrackingLost {
+                t: s.t,
+                position_error: ep,
+                orientation_error: eo,
+            });
+        }
         out.times.push(s.t);
         out.q.extend_from_slice(&q);
         out.qd.extend_from_slice(&qd);
