@@ -293,3 +293,67 @@ fn joint_vectors_are_checked() {
     assert!(e.to_string().contains("q[3]"), "{e}");
     assert_eq!(c.jacobian(&[0.0; 7]).unwrap_err().kind(), "joint_count");
 }
+
+/// Vertices of a binary STL file (checked for the binary layout).
+fn stl_vertices(path: &Path) -> Vec<nalgebra::Vector3<f64>> {
+    let bytes = std::fs::read(path).unwrap();
+    assert!(bytes.len() >= 84, "{}", path.display());
+    let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+    assert_eq!(bytes.len(), 84 + 50 * n, "{}: not a binary STL", path.display());
+    let f = |o: usize| f32::from_le_bytes(bytes[o..o + 4].try_into().unwrap()) as f64;
+    let mut out = Vec::with_capacity(3 * n);
+    for t in 0..n {
+        let base = 84 + 50 * t + 12; // skip the normal
+        for v in 0..3 {
+            let o = base + 12 * v;
+            out.push(nalgebra::Vector3::new(f(o), f(o + 4), f(o + 8)));
+        }
+    }
+    out
+}
+
+#[test]
+fn panda_collision_meshes_resolve_and_sit_in_their_link_frames() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let panda = Robot::from_file(format!("{root}/robots/panda/panda.urdf")).unwrap();
+    let chain = panda.chain("panda_link0", "panda_link8").unwrap();
+    // Each link's mesh, in its own frame, must meet (within 2 cm) its own
+    // joint's axis (the frame's z axis) and the next joint's axis: a mesh in
+    // the wrong frame or at the wrong scale fails.
+    for k in 0..8 {
+        let link = &panda.links[panda.link(&format!("panda_link{k}")).unwrap()];
+        let Shape::Mesh { path, scale } = &link.collisions[0].shape else {
+            panic!("{}: not a mesh", link.name)
+        };
+        assert_eq!(*scale, nalgebra::Vector3::repeat(1.0));
+        let v = stl_vertices(path);
+        assert!(v.len() >= 3 && v.iter().all(|p| p.iter().all(|c| c.is_finite())));
+        let lo = v.iter().fold(nalgebra::Vector3::repeat(f64::INFINITY), |a, p| a.inf(p));
+        let hi = v.iter().fold(nalgebra::Vector3::repeat(f64::NEG_INFINITY), |a, p| a.sup(p));
+        // Slab test: does the line p + s d meet the box grown by 2 cm?
+        let meets = |p: nalgebra::Vector3<f64>, d: nalgebra::Vector3<f64>| {
+            let (mut s0, mut s1) = (f64::NEG_INFINITY, f64::INFINITY);
+            for i in 0..3 {
+                let (a, b) = (lo[i] - 0.02 - p[i], hi[i] + 0.02 - p[i]);
+                if d[i].abs() < 1e-12 {
+                    if a > 0.0 || b < 0.0 {
+                        return false;
+                    }
+                } else {
+                    let (t0, t1) = (a / d[i], b / d[i]);
+                    s0 = s0.max(t0.min(t1));
+                    s1 = s1.min(t0.max(t1));
+                }
+            }
+            s0 <= s1
+        };
+        let z = nalgebra::Vector3::z();
+        assert!(meets(nalgebra::Vector3::zeros(), z), "{}: own axis misses {lo:?} {hi:?}", link.name);
+        if k < 7 {
+            let next = &chain.joints()[k].origin;
+            let axis = next.rotation * z;
+            let at = next.translation.vector;
+            assert!(meets(at, axis), "{}: next axis {at:?} {axis:?} misses {lo:?} {hi:?}", link.name);
+        }
+    }
+}

@@ -6,72 +6,64 @@
   Tz(d_i) of the modified DH table, which is how Franka's franka_description
   encodes them. URDF version 1.2 carries the published joint acceleration
   and jerk limits in <limit>.
-  Collision geometry: primitive enclosures sized to the link lengths of the
-  DH table and an approximate link radius of 0.06-0.09 m (estimates, not
-  Franka data); Franka's Apache-2.0 meshes are not shipped.
+  Collision geometry: Franka's own collision meshes (Apache-2.0, shipped
+  unmodified in meshes/collision/, see meshes/NOTICE), in each link frame
+  with an identity origin as in franka_description.
 -->
 <robot name="panda" version="1.2">
   <link name="panda_link0">
     <collision>
-      <origin xyz="0 0 0.07" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.09" length="0.14"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/collision/link0.stl"/></geometry>
     </collision>
   </link>
   <link name="panda_link1">
     <collision>
-      <origin xyz="0 0 -0.08" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.07" length="0.26"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/collision/link1.stl"/></geometry>
     </collision>
   </link>
   <link name="panda_link2">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.07"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 -0.08 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.07" length="0.16"/></geometry>
+      <geometry><mesh filename="meshes/collision/link2.stl"/></geometry>
     </collision>
   </link>
   <link name="panda_link3">
     <collision>
-      <origin xyz="0 0 -0.08" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.16"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/collision/link3.stl"/></geometry>
     </collision>
   </link>
   <link name="panda_link4">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.065"/></geometry>
+      <geometry><mesh filename="meshes/collision/link4.stl"/></geometry>
     </collision>
   </link>
   <link name="panda_link5">
     <collision>
-      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.3"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/collision/link5.stl"/></geometry>
     </collision>
   </link>
   <link name="panda_link6">
     <collision>
-      <origin xyz="0.044 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.06" length="0.16"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/collision/link6.stl"/></geometry>
     </collision>
   </link>
   <link name="panda_link7">
     <collision>
-      <origin xyz="0 0 0.04" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05" length="0.14"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/collision/link7.stl"/></geometry>
     </collision>
   </link>
   <link name="panda_link8"/>
   <link name="panda_hand">
     <collision>
-      <origin xyz="0 0 0.04" rpy="0 0 0"/>
-      <geometry><box size="0.07 0.22 0.08"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0 0 0.11" rpy="0 0 0"/>
-      <geometry><box size="0.03 0.08 0.06"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="meshes/collision/hand.stl"/></geometry>
     </collision>
   </link>
   <link name="panda_hand_tcp"/>
