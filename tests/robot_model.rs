@@ -299,7 +299,12 @@ fn stl_vertices(path: &Path) -> Vec<nalgebra::Vector3<f64>> {
     let bytes = std::fs::read(path).unwrap();
     assert!(bytes.len() >= 84, "{}", path.display());
     let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
-    assert_eq!(bytes.len(), 84 + 50 * n, "{}: not a binary STL", path.display());
+    assert_eq!(
+        bytes.len(),
+        84 + 50 * n,
+        "{}: not a binary STL",
+        path.display()
+    );
     let f = |o: usize| f32::from_le_bytes(bytes[o..o + 4].try_into().unwrap()) as f64;
     let mut out = Vec::with_capacity(3 * n);
     for t in 0..n {
@@ -328,8 +333,14 @@ fn panda_collision_meshes_resolve_and_sit_in_their_link_frames() {
         assert_eq!(*scale, nalgebra::Vector3::repeat(1.0));
         let v = stl_vertices(path);
         assert!(v.len() >= 3 && v.iter().all(|p| p.iter().all(|c| c.is_finite())));
-        let lo = v.iter().fold(nalgebra::Vector3::repeat(f64::INFINITY), |a, p| a.inf(p));
-        let hi = v.iter().fold(nalgebra::Vector3::repeat(f64::NEG_INFINITY), |a, p| a.sup(p));
+        let lo = v
+            .iter()
+            .fold(nalgebra::Vector3::repeat(f64::INFINITY), |a, p| a.inf(p));
+        let hi = v
+            .iter()
+            .fold(nalgebra::Vector3::repeat(f64::NEG_INFINITY), |a, p| {
+                a.sup(p)
+            });
         // Slab test: does the line p + s d meet the box grown by 2 cm?
         let meets = |p: nalgebra::Vector3<f64>, d: nalgebra::Vector3<f64>| {
             let (mut s0, mut s1) = (f64::NEG_INFINITY, f64::INFINITY);
@@ -348,12 +359,20 @@ fn panda_collision_meshes_resolve_and_sit_in_their_link_frames() {
             s0 <= s1
         };
         let z = nalgebra::Vector3::z();
-        assert!(meets(nalgebra::Vector3::zeros(), z), "{}: own axis misses {lo:?} {hi:?}", link.name);
+        assert!(
+            meets(nalgebra::Vector3::zeros(), z),
+            "{}: own axis misses {lo:?} {hi:?}",
+            link.name
+        );
         if k < 7 {
             let next = &chain.joints()[k].origin;
             let axis = next.rotation * z;
             let at = next.translation.vector;
-            assert!(meets(at, axis), "{}: next axis {at:?} {axis:?} misses {lo:?} {hi:?}", link.name);
+            assert!(
+                meets(at, axis),
+                "{}: next axis {at:?} {axis:?} misses {lo:?} {hi:?}",
+                link.name
+            );
         }
     }
 }
