@@ -20,6 +20,7 @@
 
 use super::chain::{Chain, Kinematics, TaskRows};
 use super::ik::{damped_factor, pose_errors, rotation_error};
+use super::lu6::Lu6;
 use crate::error::RobotError;
 use crate::solver::Solution;
 use crate::tolerances;
@@ -292,6 +293,44 @@ impl Resolver {
             .find_map(|mu| damped_factor(a, mu))
     }
 
+    /// The LU factors of the Jacobian when it is square (six joints, pose
+    /// task) and regular in floating point.
+    fn square_lu(&self, rows: TaskRows) -> Option<Lu6> {
+        if rows != TaskRows::Pose || self.k.axes.len() != 6 {
+            return None;
+        }
+        let mut j = Matrix6::zeros();
+        for i in 0..6 {
+            let (v, w) = self.k.column(i);
+            j.fixed_view_mut::<3, 1>(0, i).copy_from(&v);
+            j.fixed_view_mut::<3, 1>(3, i).copy_from(&w);
+        }
+        Lu6::new(&j)
+    }
+
+    /// `J' q'` (the task's rows).
+    fn bias(&mut self, rows: TaskRows, qd: &[f64]) -> Vector6<f64> {
+        self.k.jacobian_rate_into(qd, &mut self.rate_cols);
+        let mut bias = Vector6::zeros();
+        for ((v, w), &r) in self.rate_cols.iter().zip(qd) {
+            bias.fixed_rows_mut::<3>(0).axpy(r, v, 1.0);
+            bias.fixed_rows_mut::<3>(3).axpy(r, w, 1.0);
+        }
+        mask(rows, bias)
+    }
+
+    /// A Newton step `dq` for the pose error `e` at the configuration in
+    /// `self.k` (minimum norm; exact inverse when the Jacobian is square).
+    fn step(&self, rows: TaskRows, e: &Vector6<f64>, dq: &mut [f64]) -> Option<()> {
+        if let Some(lu) = self.square_lu(rows) {
+            dq.copy_from_slice(lu.solve(e).as_slice());
+            return Some(());
+        }
+        let y = Self::factor(&self.k.jjt(rows))?.solve(&mask(rows, *e));
+        self.k.jt_mul(rows, &y, dq);
+        Some(())
+    }
+
     /// Joint rates and accelerations for tip twist `xd` and its rate `xdd`
     /// at the configuration in `self.k`.
     fn rates(
@@ -302,6 +341,13 @@ impl Resolver {
         qd: &mut [f64],
         qdd: &mut [f64],
     ) -> Option<()> {
+        if let Some(lu) = self.square_lu(rows) {
+            // Square Jacobian: q' = J^{-1} x', q'' = J^{-1} (x'' - J' q').
+            qd.copy_from_slice(lu.solve(xd).as_slice());
+            let bias = self.bias(rows, qd);
+            qdd.copy_from_slice(lu.solve(&(xdd - bias)).as_slice());
+            return Some(());
+        }
         let a = Self::factor(&self.k.jjt(rows))?;
         let y = a.solve(&mask(rows, *xd));
         self.k.jt_mul(rows, &y, qd);
@@ -444,11 +490,9 @@ pub fn follow(
             }
             iteration += 1;
             let e = Vector6::new(ep.x, ep.y, ep.z, eo.x, eo.y, eo.z);
-            let Some(a) = Resolver::factor(&res.k.jjt(rows)) else {
+            if res.step(rows, &e, &mut dq).is_none() {
                 break (ep.norm(), eo.norm());
-            };
-            let y = a.solve(&mask(rows, e));
-            res.k.jt_mul(rows, &y, &mut dq);
+            }
             for (v, d) in q.iter_mut().zip(&dq) {
                 *v += d;
             }
