@@ -21,7 +21,6 @@
 pub mod chain;
 pub mod ik;
 pub mod load;
-pub mod lu6;
 pub mod motion;
 pub mod rbar;
 pub mod workspace;

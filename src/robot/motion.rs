@@ -20,11 +20,11 @@
 
 use super::chain::{Chain, Kinematics, TaskRows};
 use super::ik::{damped_factor, pose_errors, rotation_error};
-use super::lu6::Lu6;
+
 use crate::error::RobotError;
 use crate::solver::Solution;
 use crate::tolerances;
-use nalgebra::{Cholesky, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6, U6};
+use nalgebra::{Cholesky, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6, LU, U6};
 
 /// How the tip's orientation moves along a plan.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -295,7 +295,7 @@ impl Resolver {
 
     /// The LU factors of the Jacobian when it is square (six joints, pose
     /// task) and regular in floating point.
-    fn square_lu(&self, rows: TaskRows) -> Option<Lu6> {
+    fn square_lu(&self, rows: TaskRows) -> Option<LU<f64, U6, U6>> {
         if rows != TaskRows::Pose || self.k.axes.len() != 6 {
             return None;
         }
@@ -305,7 +305,12 @@ impl Resolver {
             j.fixed_view_mut::<3, 1>(0, i).copy_from(&v);
             j.fixed_view_mut::<3, 1>(3, i).copy_from(&w);
         }
-        Lu6::new(&j)
+        let lu = j.lu();
+        // Regular in floating point: every pivot nonzero and finite.
+        let u = lu.u();
+        (0..6)
+            .all(|i| u[(i, i)] != 0.0 && u[(i, i)].is_finite())
+            .then_some(lu)
     }
 
     /// `J' q'` (the task's rows).
@@ -323,8 +328,10 @@ impl Resolver {
     /// `self.k` (minimum norm; exact inverse when the Jacobian is square).
     fn step(&self, rows: TaskRows, e: &Vector6<f64>, dq: &mut [f64]) -> Option<()> {
         if let Some(lu) = self.square_lu(rows) {
-            dq.copy_from_slice(lu.solve(e).as_slice());
-            return Some(());
+            if let Some(d) = lu.solve(e) {
+                dq.copy_from_slice(d.as_slice());
+                return Some(());
+            }
         }
         let y = Self::factor(&self.k.jjt(rows))?.solve(&mask(rows, *e));
         self.k.jt_mul(rows, &y, dq);
@@ -343,9 +350,9 @@ impl Resolver {
     ) -> Option<()> {
         if let Some(lu) = self.square_lu(rows) {
             // Square Jacobian: q' = J^{-1} x', q'' = J^{-1} (x'' - J' q').
-            qd.copy_from_slice(lu.solve(xd).as_slice());
+            qd.copy_from_slice(lu.solve(xd)?.as_slice());
             let bias = self.bias(rows, qd);
-            qdd.copy_from_slice(lu.solve(&(xdd - bias)).as_slice());
+            qdd.copy_from_slice(lu.solve(&(xdd - bias))?.as_slice());
             return Some(());
         }
         let a = Self::factor(&self.k.jjt(rows))?;
