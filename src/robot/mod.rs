@@ -23,6 +23,7 @@ pub mod ik;
 pub mod load;
 pub mod motion;
 pub mod rbar;
+pub mod ur;
 pub mod workspace;
 
 pub use chain::{Chain, ChainJoint, Kinematics};

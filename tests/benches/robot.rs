@@ -46,6 +46,11 @@ fn bench_robot(c: &mut Criterion) {
             })
         });
     }
+    let arm = tangent::robot::ur::UrArm::from_chain(&ur, tangent::robot::ur::UrDh::UR5E).unwrap();
+    let target = ur.fk(&q_ur).unwrap();
+    c.bench_function("ik_closed_form_all_solutions/ur5e", |b| {
+        b.iter(|| arm.solve(black_box(&target)))
+    });
     // A rest-to-rest move of 0.3 m that takes 5 s: T = 2 sqrt(d / rbar).
     let p0 = ur.fk(&q_ur).unwrap().translation.vector;
     let offset = Vector3::new(-0.2, 0.2, -0.1) * (0.3 / 0.3f64.sqrt() / 0.3f64.sqrt());
