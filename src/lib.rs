@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 #![allow(clippy::excessive_precision)] // rounding-correct constants, written out in full
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x <= tol)` is deliberate: it rejects NaN
 //! `tangent`: exact minimum-time trajectories for a point mass (a robot's end

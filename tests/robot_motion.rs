@@ -306,3 +306,33 @@ fn max_rbar_reports_moves_that_no_bound_can_save() {
         Err(other) => panic!("{other}"),
     }
 }
+
+#[test]
+fn max_rbar_checks_every_sample_of_the_output_rate() {
+    // With the output rate given, the search samples at a multiple of it,
+    // so the trajectory at that rate holds every limit at the found bound.
+    // From this moving start the feasible bounds form an interval (too
+    // small a bound overshoots out of reach): the search finds its top.
+    let c = chain("panda", "panda_link0", "panda_hand_tcp");
+    let p0 = c.fk(&PANDA_Q0).unwrap().translation.vector;
+    let goal = p0 + Vector3::new(0.1, 0.05, -0.05);
+    let v0 = Vector3::new(0.1, 0.05, 0.0);
+    for rate in [97.0, 250.0, 1000.0] {
+        let options = RbarOptions {
+            output_rate_hz: Some(rate),
+            ..RbarOptions::default()
+        };
+        let found = max_rbar(&c, &PANDA_Q0, &v0, &goal, Orientation::Hold, &options).unwrap();
+        let plan = tangent::solve(&(p0 - goal), &v0, found.rbar).unwrap();
+        let traj = follow(&c, &plan, &goal, &PANDA_Q0, Orientation::Hold, rate).unwrap();
+        assert!(
+            traj.check_limits(&c).ok(),
+            "rate {rate}: rbar {}",
+            found.rbar
+        );
+        assert!(found.rbar > 0.9 && found.rbar < 4.0, "{}", found.rbar);
+        let above = tangent::solve(&(p0 - goal), &v0, found.rbar * 1.01).unwrap();
+        let traj = follow(&c, &above, &goal, &PANDA_Q0, Orientation::Hold, rate * 4.0).unwrap();
+        assert!(!traj.check_limits(&c).ok());
+    }
+}

@@ -71,6 +71,7 @@ pub enum Command {
     /// Forward kinematics: JSON lines {"q":[..]} in, {"position":[x,y,z],
     /// "orientation":[qx,qy,qz,qw]} out (error records as in `solve`).
     Fk {
+        /// The robot and its chain.
         #[command(flatten)]
         chain: ChainArgs,
         /// Input file (default: standard input).
@@ -80,6 +81,7 @@ pub enum Command {
     /// (optional: free if absent), "seed":[..] (optional)} in, {"q":[..],
     /// "status":..} out. Exit status 1 if a line fails or does not converge.
     Ik {
+        /// The robot and its chain.
         #[command(flatten)]
         chain: ChainArgs,
         /// Input file (default: standard input).
@@ -89,6 +91,7 @@ pub enum Command {
     /// Cartesian goal, follow it in joint space and check the joint limits.
     /// Prints a JSON summary; exit status 1 if a joint limit is violated.
     Move {
+        /// The robot and its chain.
         #[command(flatten)]
         chain: ChainArgs,
         /// Start joint configuration (rad or m), comma-separated.

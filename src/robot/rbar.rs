@@ -8,8 +8,11 @@
 //! the time law scales: joint speeds grow like `sqrt(rbar)` and joint
 //! accelerations like `rbar`, so feasibility is monotone and the bisection
 //! finds the exact threshold (to [`tolerances::RBAR_BRACKET`]). From a moving
-//! start the path changes with `rbar`; the search then returns a feasible
-//! bound at which a slightly larger one fails, which need not be the largest.
+//! start the path changes with `rbar`, and too small a bound can fail as
+//! well (the overshoot grows as `rbar` falls), so the bracket is searched
+//! from [`RbarOptions::highest`] down by factors of 4: the result is the top
+//! of the feasible set when that set is an interval, and in any case a
+//! feasible bound at which one 0.1% larger fails.
 
 use super::chain::Chain;
 use super::motion::{follow, JointTrajectory, LimitReport, Orientation, Violation};
@@ -27,6 +30,10 @@ pub struct RbarOptions {
     pub lowest: f64,
     /// Largest bound tried (m/s^2).
     pub highest: f64,
+    /// The rate the chosen move will be sampled at, if known: the search
+    /// then samples at a whole multiple of it (at least `samples` per move),
+    /// so every sample of the final trajectory is one the search checked.
+    pub output_rate_hz: Option<f64>,
 }
 
 impl Default for RbarOptions {
@@ -35,6 +42,7 @@ impl Default for RbarOptions {
             samples: 1000,
             lowest: 1e-3,
             highest: 1e3,
+            output_rate_hz: None,
         }
     }
 }
@@ -78,6 +86,7 @@ pub fn max_rbar(
         ("lowest", options.lowest),
         ("highest", options.highest),
         ("samples", options.samples as f64),
+        ("output_rate_hz", options.output_rate_hz.unwrap_or(1.0)),
     ] {
         if !(v > 0.0 && v.is_finite()) {
             return Err(RobotError::InvalidValue {
@@ -91,10 +100,14 @@ pub fn max_rbar(
     let evaluate = |rbar: f64| -> Result<Outcome, RobotError> {
         let plan = crate::solve(&w0, v0, rbar)?;
         let tf = plan.t_final();
-        let rate = if tf > 0.0 {
+        let dense = if tf > 0.0 {
             options.samples as f64 / tf
         } else {
             1.0
+        };
+        let rate = match options.output_rate_hz {
+            Some(r) => r * (dense / r).ceil().max(1.0),
+            None => dense,
         };
         match follow(chain, &plan, goal, q0, orientation, rate) {
             Ok(traj) => {
@@ -126,54 +139,37 @@ pub fn max_rbar(
             evaluations: evaluations.get(),
         })
     };
-    // Bracket: lo feasible, hi infeasible (or hi = highest feasible).
-    let mut r = 1.0f64.clamp(options.lowest, options.highest);
-    let (mut lo, mut best, mut hi, mut binding);
-    match eval(r)? {
-        Outcome::Feasible(f) => {
-            lo = r;
-            best = f;
-            loop {
-                if r >= options.highest {
-                    return finish(lo, best, None);
+    // Bracket from the top down, by factors of 4: the first feasible bound
+    // is `lo`, the one above it `hi`. From a moving start a small bound can
+    // fail too (the overshoot grows as rbar falls), so the search does not
+    // assume that lowering rbar helps; it finds the top of the feasible set.
+    let mut r = options.highest;
+    let (mut lo, mut best);
+    let mut hi = None;
+    let mut binding = None;
+    loop {
+        match eval(r)? {
+            Outcome::Feasible(f) => {
+                lo = r;
+                best = f;
+                break;
+            }
+            Outcome::Infeasible(why, v) => {
+                if r <= options.lowest {
+                    return Err(RobotError::NoFeasibleRbar {
+                        lowest: options.lowest,
+                        violation: why,
+                    });
                 }
-                r = (r * 4.0).min(options.highest);
-                match eval(r)? {
-                    Outcome::Feasible(f) => {
-                        lo = r;
-                        best = f;
-                    }
-                    Outcome::Infeasible(_, v) => {
-                        hi = r;
-                        binding = v;
-                        break;
-                    }
-                }
+                hi = Some(r);
+                binding = v;
+                r = (r / 4.0).max(options.lowest);
             }
         }
-        Outcome::Infeasible(mut why, mut v) => loop {
-            hi = r;
-            binding = v;
-            if r <= options.lowest {
-                return Err(RobotError::NoFeasibleRbar {
-                    lowest: options.lowest,
-                    violation: why,
-                });
-            }
-            r = (r / 4.0).max(options.lowest);
-            match eval(r)? {
-                Outcome::Feasible(f) => {
-                    lo = r;
-                    best = f;
-                    break;
-                }
-                Outcome::Infeasible(w, u) => {
-                    why = w;
-                    v = u;
-                }
-            }
-        },
     }
+    let Some(mut hi) = hi else {
+        return finish(lo, best, None);
+    };
     while hi / lo > 1.0 + tolerances::RBAR_BRACKET {
         let mid = (lo * hi).sqrt();
         match eval(mid)? {
