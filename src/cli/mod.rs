@@ -68,8 +68,8 @@ pub enum Command {
         #[command(subcommand)]
         command: RobotCommand,
     },
-    /// Forward kinematics: JSON lines {"q":[..]} in, {"position":[x,y,z],
-    /// "orientation":[qx,qy,qz,qw]} out (error records as in `solve`).
+    /// Forward kinematics: JSON lines {"q":[..]} in, {"position":[x, y, z],
+    /// "orientation":[qx, qy, qz, qw]} out (error records as in `solve`).
     Fk {
         /// The robot and its chain.
         #[command(flatten)]
@@ -77,7 +77,7 @@ pub enum Command {
         /// Input file (default: standard input).
         file: Option<PathBuf>,
     },
-    /// Inverse kinematics: JSON lines {"position":[..], "orientation":[qx,qy,qz,qw]
+    /// Inverse kinematics: JSON lines {"position":[..], "orientation":[qx, qy, qz, qw]
     /// (optional: free if absent), "seed":[..] (optional)} in, {"q":[..],
     /// "status":..} out. Exit status 1 if a line fails or does not converge.
     Ik {
