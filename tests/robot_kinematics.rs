@@ -81,6 +81,7 @@ fn ur5e_forward_kinematics_equals_the_published_dh_product() {
         }
         worst = worst.max(max_diff(&chain.fk(&q).unwrap(), &m));
     }
+    println!("UR5e FK vs DH: {worst:e}");
     assert!(worst < 1e-9, "UR5e FK differs from DH by {worst:e}");
     // The published anchor at q = 0: x = a2 + a3, y = -(d4 + d6), z = d1 - d5.
     let p = chain.fk(&[0.0; 6]).unwrap().translation.vector;
@@ -115,6 +116,7 @@ fn panda_forward_kinematics_equals_frankas_modified_dh_product() {
         m *= mdh(0.0, 0.0, 0.107, 0.0); // flange
         worst = worst.max(max_diff(&chain.fk(&q).unwrap(), &m));
     }
+    println!("Panda FK vs MDH: {worst:e}");
     assert!(worst < 1e-9, "Panda FK differs from MDH by {worst:e}");
     // The default tip is the hand's TCP, 0.1034 m past the flange.
     assert_eq!(r.default_tip().unwrap(), "panda_hand_tcp");
@@ -138,6 +140,7 @@ fn iiwa14_forward_kinematics_equals_the_dh_product() {
         }
         worst = worst.max(max_diff(&chain.fk(&q).unwrap(), &m));
     }
+    println!("iiwa FK vs DH: {worst:e}");
     assert!(worst < 1e-9, "iiwa FK differs from DH by {worst:e}");
     let p = chain.fk(&[0.0; 7]).unwrap().translation.vector;
     assert!((p - Vector3::new(0.0, 0.0, 1.306)).norm() < 1e-12);
@@ -228,6 +231,7 @@ fn jacobian_rate_matches_finite_differences_along_the_motion() {
             let fd = (jp - jm) * qdv / (2.0 * h);
             worst = worst.max((fd - bias).abs().max());
         }
+        println!("{name}: J'q' vs finite differences {worst:e}");
         assert!(worst < 1e-7, "{name}: J'q' vs finite differences {worst:e}");
     }
 }
