@@ -17,6 +17,25 @@
 //! // UR's published anchor: the flange at q = 0 in the controller's base frame.
 //! assert!((pose.translation.vector - nalgebra::Vector3::new(-0.8172, -0.2329, 0.0628)).norm() < 1e-12);
 //! ```
+//!
+//! A move of the tip at the largest `rbar` the joint limits allow, followed
+//! in joint space at 1 kHz:
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use tangent::robot::{motion::{follow, Orientation}, rbar::{max_rbar, RbarOptions}, Robot};
+//! let robot = Robot::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/ur5e/ur5e.urdf"))?;
+//! let chain = robot.chain("base_link", "tool0")?;
+//! let q0 = [0.3, -1.6, 1.8, -1.8, -1.57, 0.0];
+//! let start = chain.fk(&q0)?.translation.vector;
+//! let goal = start + Vector3::new(-0.25, 0.15, -0.1);
+//! let options = RbarOptions { output_rate_hz: Some(1000.0), ..RbarOptions::default() };
+//! let found = max_rbar(&chain, &q0, &Vector3::zeros(), &goal, Orientation::Hold, &options)?;
+//! let plan = tangent::solve(&(start - goal), &Vector3::zeros(), found.rbar)?;
+//! let traj = follow(&chain, &plan, &goal, &q0, Orientation::Hold, 1000.0)?;
+//! assert!(traj.check_limits(&chain).ok());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod chain;
 pub mod ik;
