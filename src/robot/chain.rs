@@ -11,8 +11,8 @@
 use super::{JointKind, Limits, Robot};
 use crate::error::RobotError;
 use nalgebra::{
-    Isometry3, IsometryMatrix3, Matrix3, Matrix6, Matrix6xX, Rotation3, Translation3, Unit,
-    UnitQuaternion, Vector3, Vector6,
+    Dim, Isometry3, IsometryMatrix3, Matrix, Matrix3, Matrix6, Matrix6xX, Rotation3, StorageMut,
+    Translation3, Unit, UnitQuaternion, Vector3, Vector6, U6,
 };
 
 /// One degree of freedom of a [`Chain`].
@@ -327,8 +327,8 @@ impl Kinematics {
         }
     }
 
-    /// Writes the Jacobian into `j` (6 x dof).
-    pub fn jacobian_into(&self, j: &mut Matrix6xX<f64>) {
+    /// Writes the Jacobian into `j` (6 x dof, dynamic or fixed columns).
+    pub fn jacobian_into<C: Dim, S: StorageMut<f64, U6, C>>(&self, j: &mut Matrix<f64, U6, C, S>) {
         for i in 0..self.axes.len() {
             let (v, w) = self.column(i);
             j.fixed_view_mut::<3, 1>(0, i).copy_from(&v);
@@ -381,7 +381,17 @@ impl Kinematics {
     /// move at rates `qd` with zero joint acceleration.
     pub fn bias_acceleration(&self, qd: &[f64]) -> Vector6<f64> {
         let mut cols = vec![(Vector3::zeros(), Vector3::zeros()); self.axes.len()];
-        self.jacobian_rate_into(qd, &mut cols);
+        self.bias_acceleration_into(qd, &mut cols)
+    }
+
+    /// [`Kinematics::bias_acceleration`] that also leaves the columns of
+    /// `J'` in `cols` (see [`Kinematics::jacobian_rate_into`]).
+    pub fn bias_acceleration_into(
+        &self,
+        qd: &[f64],
+        cols: &mut [(Vector3<f64>, Vector3<f64>)],
+    ) -> Vector6<f64> {
+        self.jacobian_rate_into(qd, cols);
         let mut out = Vector6::zeros();
         for ((v, w), &r) in cols.iter().zip(qd) {
             out.fixed_rows_mut::<3>(0).axpy(r, v, 1.0);

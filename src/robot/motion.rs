@@ -300,11 +300,7 @@ impl Resolver {
             return None;
         }
         let mut j = Matrix6::zeros();
-        for i in 0..6 {
-            let (v, w) = self.k.column(i);
-            j.fixed_view_mut::<3, 1>(0, i).copy_from(&v);
-            j.fixed_view_mut::<3, 1>(3, i).copy_from(&w);
-        }
+        self.k.jacobian_into(&mut j);
         let lu = j.lu();
         // Regular in floating point: every pivot nonzero and finite.
         let u = lu.u();
@@ -315,13 +311,7 @@ impl Resolver {
 
     /// `J' q'` (the task's rows).
     fn bias(&mut self, rows: TaskRows, qd: &[f64]) -> Vector6<f64> {
-        self.k.jacobian_rate_into(qd, &mut self.rate_cols);
-        let mut bias = Vector6::zeros();
-        for ((v, w), &r) in self.rate_cols.iter().zip(qd) {
-            bias.fixed_rows_mut::<3>(0).axpy(r, v, 1.0);
-            bias.fixed_rows_mut::<3>(3).axpy(r, w, 1.0);
-        }
-        mask(rows, bias)
+        mask(rows, self.k.bias_acceleration_into(qd, &mut self.rate_cols))
     }
 
     /// A Newton step `dq` for the pose error `e` at the configuration in
@@ -358,19 +348,15 @@ impl Resolver {
         let a = Self::factor(&self.k.jjt(rows))?;
         let y = a.solve(&mask(rows, *xd));
         self.k.jt_mul(rows, &y, qd);
-        self.k.jacobian_rate_into(qd, &mut self.rate_cols);
-        // u = J'^T y; bias = J' q'.
+        let bias = self.bias(rows, qd);
+        // u = J'^T y.
         let yv = y.fixed_rows::<3>(0);
         let yw = y.fixed_rows::<3>(3);
-        let mut bias = Vector6::zeros();
-        for (i, (v, w)) in self.rate_cols.iter().enumerate() {
-            let mut d = v.dot(&yv);
+        for (u, (v, w)) in self.u.iter_mut().zip(&self.rate_cols) {
+            *u = v.dot(&yv);
             if rows == TaskRows::Pose {
-                d += w.dot(&yw);
+                *u += w.dot(&yw);
             }
-            self.u[i] = d;
-            bias.fixed_rows_mut::<3>(0).axpy(qd[i], v, 1.0);
-            bias.fixed_rows_mut::<3>(3).axpy(qd[i], w, 1.0);
         }
         let ju = self.k.twist(&self.u);
         let z = a.solve(&mask(rows, xdd - bias - ju));
