@@ -235,9 +235,9 @@ fn middle(l: super::Limits) -> f64 {
     }
 }
 
-/// The range restarts draw from: the joint range, cut to one turn for
-/// revolute joints (every angle is reached within one turn) and to the
-/// chain's length scale for prismatic ones.
+/// The range restarts draw from: the joint range, cut to `[-pi, pi]` when it
+/// is wider than a turn (every angle is reached within one turn) or
+/// half-open, and to `+-max(pi, length scale)` when unbounded.
 pub(crate) fn sample_range(l: super::Limits, scale: f64) -> (f64, f64) {
     if l.upper - l.lower > 2.0 * PI && l.upper.is_finite() {
         // Revolute with more than one turn, or a long prismatic stroke.
@@ -270,7 +270,10 @@ struct AttemptResult {
 
 /// Scratch storage reused across attempts.
 struct Work {
+    /// Frames at the current configuration.
     k: Kinematics,
+    /// Frames at the trial configuration (swapped in when it is kept).
+    k_trial: Kinematics,
     dq: Vec<f64>,
     trial: Vec<f64>,
     active: Vec<bool>,
@@ -280,6 +283,7 @@ impl Work {
     fn new(chain: &Chain) -> Work {
         Work {
             k: chain.kinematics(),
+            k_trial: chain.kinematics(),
             dq: vec![0.0; chain.dof()],
             trial: vec![0.0; chain.dof()],
             active: vec![true; chain.dof()],
@@ -353,17 +357,17 @@ impl Work {
                 *t = v + d;
             }
             chain.clamp_to_limits(&mut self.trial);
-            chain.kinematics_into(&self.trial, &mut self.k);
-            let (tp, to) = errors(target, &self.k);
+            chain.kinematics_into(&self.trial, &mut self.k_trial);
+            let (tp, to) = errors(target, &self.k_trial);
             let trial_cost = weigh(&tp, &to).norm_squared();
             if trial_cost < cost {
                 q.copy_from_slice(&self.trial);
+                std::mem::swap(&mut self.k, &mut self.k_trial);
                 cost = trial_cost;
                 ep = tp;
                 eo = to;
                 lambda = (lambda * 0.2).max(1e-14);
             } else {
-                chain.kinematics_into(q, &mut self.k);
                 lambda *= 8.0;
                 if lambda > 1e8 {
                     break;
