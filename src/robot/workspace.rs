@@ -33,7 +33,8 @@ pub struct WorkspaceOptions {
     pub seed: u64,
     /// Random points per certification round of the inner ball.
     pub certify_points: usize,
-    /// Largest number of certification rounds (0: no certification).
+    /// Largest number of certification rounds; when none succeeds (or with
+    /// 0 rounds) the ball is not certified and its radius is reported as 0.
     pub certify_rounds: usize,
 }
 
@@ -187,12 +188,7 @@ impl Workspace {
             Matrix3::identity()
         };
         let local: Vec<Vector3<f64>> = points.iter().map(|p| axes * p).collect();
-        let mut lmin = Vector3::repeat(f64::INFINITY);
-        let mut lmax = Vector3::repeat(f64::NEG_INFINITY);
-        for p in &local {
-            lmin = lmin.inf(p);
-            lmax = lmax.sup(p);
-        }
+        let (mut lmin, lmax) = bounds(&local);
         let extent = (lmax - lmin).max();
         let h = if extent > 0.0 {
             extent / options.resolution as f64
@@ -260,12 +256,7 @@ impl Workspace {
             .iter()
             .filter(|p| in_ball(p, &center, radius))
             .count();
-        let mut min = Vector3::repeat(f64::INFINITY);
-        let mut max = Vector3::repeat(f64::NEG_INFINITY);
-        for p in &points {
-            min = min.inf(p);
-            max = max.sup(p);
-        }
+        let (min, max) = bounds(&points);
         let max_reach = points
             .iter()
             .map(|p| (p - first).norm())
@@ -314,6 +305,17 @@ impl Workspace {
 /// Distance (m) from the plane within which a point counts as in a planar
 /// workspace.
 pub const PLANE_TOLERANCE: f64 = 1e-9;
+
+/// The corners of the bounding box of `points`.
+fn bounds(points: &[Vector3<f64>]) -> (Vector3<f64>, Vector3<f64>) {
+    points.iter().fold(
+        (
+            Vector3::repeat(f64::INFINITY),
+            Vector3::repeat(f64::NEG_INFINITY),
+        ),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    )
+}
 
 /// A uniform point in the unit ball (or the unit disc normal to `normal`).
 fn random_in_ball(rng: &mut SplitMix64, normal: Option<&Vector3<f64>>) -> Vector3<f64> {
