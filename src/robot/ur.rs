@@ -130,7 +130,7 @@ impl UrArm {
             });
         }
         let m0 = chain.fk(&[0.0; 6])?.to_homogeneous();
-        let base = m0 * dh.fk(&[0.0; 6]).try_inverse().ok_or(mismatch(f64::NAN))?;
+        let base = m0 * rigid_inverse(&dh.fk(&[0.0; 6]));
         let mut rng = SplitMix64::new(0xD4);
         let mut worst = 0.0f64;
         for _ in 0..32 {
@@ -180,17 +180,10 @@ impl UrArm {
                     (-y.dot(&z1) / s5).atan2(x.dot(&z1) / s5)
                 };
                 // T_14 = T_01^-1 T_06 T_56^-1 T_45^-1.
-                let t14 = dh
-                    .link(0, q1)
-                    .try_inverse()
-                    .unwrap_or_else(Matrix4::identity)
+                let t14 = rigid_inverse(&dh.link(0, q1))
                     * t
-                    * dh.link(5, q6)
-                        .try_inverse()
-                        .unwrap_or_else(Matrix4::identity)
-                    * dh.link(4, q5)
-                        .try_inverse()
-                        .unwrap_or_else(Matrix4::identity);
+                    * rigid_inverse(&dh.link(5, q6))
+                    * rigid_inverse(&dh.link(4, q5));
                 let (px, py) = (t14[(0, 3)], t14[(1, 3)]);
                 let c3 =
                     (px * px + py * py - dh.a2 * dh.a2 - dh.a3 * dh.a3) / (2.0 * dh.a2 * dh.a3);
@@ -250,6 +243,16 @@ impl UrArm {
         }
         best.map(|(_, q)| q)
     }
+}
+
+/// The inverse of a rigid transform `[R t; 0 1]`: `[R^T -R^T t; 0 1]`.
+fn rigid_inverse(m: &Matrix4<f64>) -> Matrix4<f64> {
+    let rt = m.fixed_view::<3, 3>(0, 0).transpose();
+    let t = -(rt * m.fixed_view::<3, 1>(0, 3));
+    let mut out = Matrix4::identity();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&rt);
+    out.fixed_view_mut::<3, 1>(0, 3).copy_from(&t);
+    out
 }
 
 /// The angle in `(-pi, pi]`.
