@@ -272,6 +272,12 @@ pub struct JointsRecord {
     pub iterations: usize,
 }
 
+/// A record as one JSON line; if it cannot be serialized (it always can:
+/// no record has maps with non-string keys), an `internal` error record.
+pub fn record_line<T: Serialize>(record: &T) -> String {
+    serde_json::to_string(record).unwrap_or_else(|e| error_line(None, "internal", e.to_string()))
+}
+
 /// The one-line error record for any error with a kind.
 pub fn error_line(id: Option<Value>, kind: &'static str, message: String) -> String {
     serde_json::to_string(&ErrorRecord {

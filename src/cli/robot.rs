@@ -3,14 +3,13 @@
 //! bad line yields an error record and the rest goes on.
 
 use super::{CliError, EXIT_OK, EXIT_RECORD_ERRORS};
-use crate::format::{error_line, parse_fk, parse_ik, JointsRecord, PoseRecord};
+use crate::format::{error_line, parse_fk, parse_ik, record_line, JointsRecord, PoseRecord};
 use crate::robot::ik::{self, IkOptions, IkStatus, Target};
 use crate::robot::motion::{follow, JointTrajectory, LimitReport, Orientation, Violation};
 use crate::robot::rbar::{max_rbar, RbarOptions};
 use crate::robot::workspace::WorkspaceOptions;
 use crate::robot::{Chain, Robot, Workspace};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
-use serde::Serialize;
 use serde_json::{json, Value};
 use std::io::{BufRead, BufWriter, Write};
 use std::path::Path;
@@ -136,10 +135,6 @@ fn stream(
     })
 }
 
-fn to_json<T: Serialize>(v: &T) -> String {
-    serde_json::to_string(v).unwrap_or_else(|e| error_line(None, "internal", e.to_string()))
-}
-
 /// One `tangent fk` line.
 pub fn fk_line(chain: &Chain, line: &str) -> (String, bool) {
     let rec = match parse_fk(line) {
@@ -151,7 +146,7 @@ pub fn fk_line(chain: &Chain, line: &str) -> (String, bool) {
             let p = pose.translation.vector;
             let q = pose.rotation.coords; // (x, y, z, w)
             (
-                to_json(&PoseRecord {
+                record_line(&PoseRecord {
                     id: rec.id,
                     position: [p.x, p.y, p.z],
                     orientation: [q.x, q.y, q.z, q.w],
@@ -192,7 +187,7 @@ pub fn ik_line(chain: &Chain, line: &str) -> (String, bool) {
     };
     match ik::solve(chain, &target, rec.seed.as_deref(), &IkOptions::default()) {
         Ok(sol) => (
-            to_json(&JointsRecord {
+            record_line(&JointsRecord {
                 id: rec.id.clone(),
                 q: sol.q,
                 status: sol.status.name(),

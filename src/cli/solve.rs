@@ -2,7 +2,7 @@
 //! chunks (constant memory), writing results in input order.
 
 use super::{CliError, EXIT_OK, EXIT_RECORD_ERRORS};
-use crate::format::{parse_problem, ErrorBody, ErrorRecord, SolutionRecord};
+use crate::format::{error_line, parse_problem, record_line, SolutionRecord};
 use std::io::{BufRead, BufWriter, Write};
 use std::path::Path;
 
@@ -11,38 +11,13 @@ const CHUNK_LINES: usize = 16_384;
 
 /// Solves one input line; returns its output line and whether it was an error.
 pub fn solve_line(line: &str) -> (String, bool) {
-    let (text, failed) = match parse_problem(line) {
-        Err((id, e)) => (
-            serde_json::to_string(&ErrorRecord {
-                id,
-                error: ErrorBody {
-                    kind: e.kind(),
-                    message: e.to_string(),
-                },
-            }),
-            true,
-        ),
+    match parse_problem(line) {
+        Err((id, e)) => (error_line(id, e.kind(), e.to_string()), true),
         Ok(p) => match crate::solve_slice(&p.w0, &p.z0, p.rbar) {
-            Ok(s) => (serde_json::to_string(&SolutionRecord::new(p.id, &s)), false),
-            Err(e) => (
-                serde_json::to_string(&ErrorRecord {
-                    id: p.id,
-                    error: ErrorBody {
-                        kind: e.kind(),
-                        message: e.to_string(),
-                    },
-                }),
-                true,
-            ),
+            Ok(s) => (record_line(&SolutionRecord::new(p.id, &s)), false),
+            Err(e) => (error_line(p.id, e.kind(), e.to_string()), true),
         },
-    };
-    // Serializing these records cannot fail (no maps with non-string keys); keep a record anyway.
-    (
-        text.unwrap_or_else(|e| {
-            format!("{{\"error\":{{\"kind\":\"internal\",\"message\":\"{e}\"}}}}")
-        }),
-        failed,
-    )
+    }
 }
 
 pub(super) fn run(file: Option<&Path>, threads: Option<usize>) -> Result<u8, CliError> {
