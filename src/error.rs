@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+pub use crate::collision::CollisionError;
+
 /// What was wrong with the input of a solve.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]

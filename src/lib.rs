@@ -29,6 +29,7 @@
 
 pub mod bench;
 pub mod cli;
+pub mod collision;
 pub mod dynamic;
 pub mod error;
 pub mod format;
@@ -40,7 +41,7 @@ pub mod tolerances;
 pub mod verify;
 
 pub use dynamic::{solve_slice, AnySolution};
-pub use error::{InputError, RobotError, SolveError};
+pub use error::{CollisionError, InputError, RobotError, SolveError};
 pub use solver::{solve, warm_up, Case, Solution, State, TangentLaw};
 
 /// Largest dimension accepted by the slice entry point [`solve_slice`].

@@ -105,3 +105,23 @@ pub const START_MATCH: f64 = 1e-9;
 /// Relative width of the final bracket when searching the largest `rbar`
 /// that keeps a move within the joint limits.
 pub const RBAR_BRACKET: f64 = 1e-3;
+
+// ---- Collision ([`crate::collision`]) ----
+
+/// Collision contract: the path check declares a contact once a body's
+/// clearance (exact distance minus the padding) is at or below this (m). A
+/// pass closer than this is reported as a contact, never missed.
+pub const CONTACT_DISTANCE: f64 = 1e-6;
+
+/// Algorithm setting of conservative advancement: each step may move a body
+/// by at most this fraction of its current clearance (dimensionless, in
+/// (0, 1]). Below 1 it certifies that the clearance between checked
+/// instants stays above `(1 - fraction)` times the clearance at the last
+/// one, which is the reported lower bound on the minimum clearance; 1 gives
+/// the fewest steps and certifies only "no contact".
+pub const ADVANCE_FRACTION: f64 = 0.5;
+
+/// Algorithm setting of conservative advancement: most steps for one body
+/// (or pair of bodies) along one path before the check reports
+/// `NoProgress` (a bug; far more than any real path needs).
+pub const MAX_ADVANCE_STEPS: usize = 1_000_000;

@@ -66,6 +66,9 @@ pub struct Kinematics {
     pub origins: Vec<Vector3<f64>>,
     /// `true` where the joint is prismatic.
     pub prismatic: Vec<bool>,
+    /// Pose of joint `i`'s moved frame (the frame of the URDF joint's child
+    /// link) in the base frame, per joint.
+    pub frames: Vec<IsometryMatrix3<f64>>,
     /// Pose of the tip in the base frame.
     pub tip: IsometryMatrix3<f64>,
 }
@@ -214,6 +217,7 @@ impl Chain {
             axes: vec![Vector3::zeros(); n],
             origins: vec![Vector3::zeros(); n],
             prismatic: self.joints.iter().map(ChainJoint::is_prismatic).collect(),
+            frames: vec![IsometryMatrix3::identity(); n],
             tip: IsometryMatrix3::identity(),
         }
     }
@@ -243,6 +247,10 @@ impl Chain {
             } else {
                 rot *= Rotation3::from_axis_angle(&joint.axis, qi).matrix();
             }
+            k.frames[i] = IsometryMatrix3::from_parts(
+                Translation3::from(pos),
+                Rotation3::from_matrix_unchecked(rot),
+            );
         }
         pos += rot * self.tip_offset.translation.vector;
         rot *= self.tip_offset.rotation.matrix();

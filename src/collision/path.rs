@@ -1,0 +1,696 @@
+//! A path check that cannot miss a contact between samples: conservative
+//! advancement along the joint trajectory.
+//!
+//! **What is certified.** The robot executes an interpolation of the
+//! sampled reference; the check certifies the cubic Hermite interpolant of
+//! `(q, q')` on every sample interval (what servo interpolators do), which
+//! passes exactly through every sample. Between two checked instants no
+//! point of a body can move farther than the bound below, so a step shorter
+//! than the clearance cannot reach an obstacle.
+//!
+//! **The bound.** A point of a body in chain frame `f` moves at most
+//! `sum_{j < f} L_j |q_j'|` (`L_j`: the joint offsets from joint `j` to the
+//! body's frame plus the body's radius about that frame; 1 for a prismatic
+//! joint), so over `[t_a, t_b]` it moves at most `sum_j L_j V_j(t_a, t_b)`
+//! with `V_j` the total variation of `q_j`, computed exactly for the cubic
+//! pieces (and summed in prefix sums over whole intervals). For a pair of
+//! bodies only the joints between them count.
+//!
+//! **The advance.** For each body against the scene and each
+//! self-collision pair: measure the exact clearance `d` (parry's distance
+//! query after a BVH best-first search), step to the latest time at which
+//! the bound stays within [`ADVANCE_FRACTION`](crate::tolerances::ADVANCE_FRACTION)
+//! times `d - padding`, repeat. A clearance at or below `padding +`
+//! [`CONTACT_DISTANCE`](crate::tolerances::CONTACT_DISTANCE) is a contact;
+//! the time reported is the first checked instant at which it holds, and
+//! the path is certified clear of contact before it.
+//!
+//! Bodies that no chain joint moves (frame 0: the base, a pedestal) are not
+//! checked against the scene: they cannot move, so a scene that touches
+//! them (a robot bolted to a table) is not a contact of the path.
+
+use super::error::CollisionError;
+use super::model::CollisionModel;
+use super::scene::Scene;
+use crate::robot::motion::JointTrajectory;
+use crate::robot::{Chain, Kinematics};
+use crate::tolerances;
+use parry3d_f64::math::Pose;
+use parry3d_f64::shape::SharedShape;
+
+/// Options of [`check_path`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathCheckOptions {
+    /// Anything closer than this (m) is a contact.
+    pub padding: f64,
+    /// Check self-collision pairs as well as the scene.
+    pub self_collision: bool,
+    /// See [`tolerances::ADVANCE_FRACTION`].
+    pub advance_fraction: f64,
+}
+
+impl Default for PathCheckOptions {
+    fn default() -> Self {
+        PathCheckOptions {
+            padding: 0.0,
+            self_collision: true,
+            advance_fraction: tolerances::ADVANCE_FRACTION,
+        }
+    }
+}
+
+/// What a body was measured against.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Other {
+    /// A scene obstacle, by name.
+    Obstacle(String),
+    /// Another link of the robot.
+    Link(String),
+}
+
+impl Other {
+    /// The obstacle's or link's name.
+    pub fn name(&self) -> &str {
+        match self {
+            Other::Obstacle(n) | Other::Link(n) => n,
+        }
+    }
+
+    /// `"obstacle"` or `"link"`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Other::Obstacle(_) => "obstacle",
+            Other::Link(_) => "link",
+        }
+    }
+}
+
+/// The first contact along a path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Contact {
+    /// Time (s): the path is certified clear before it.
+    pub t: f64,
+    /// The robot link.
+    pub link: String,
+    /// What it touches.
+    pub with: Other,
+    /// How far the pair intrudes into the padding (m): `padding -
+    /// distance` while apart, `padding +` penetration depth when the shapes
+    /// overlap; the largest over the contact instant and the samples that
+    /// follow while the contact lasts.
+    pub depth: f64,
+}
+
+/// The smallest clearance found along a path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clearance {
+    /// Smallest exact distance at a checked instant (m).
+    pub min: f64,
+    /// Its time (s).
+    pub t: f64,
+    /// The link.
+    pub link: String,
+    /// The nearest obstacle or link.
+    pub with: Other,
+    /// Certified lower bound on the distance over the whole path (m), from
+    /// the advancement's steps (see [`tolerances::ADVANCE_FRACTION`]).
+    pub lower_bound: f64,
+}
+
+/// The outcome of a path check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum PathStatus {
+    /// No contact anywhere on the path.
+    Clear,
+    /// A contact: see [`PathReport::first_contact`].
+    Contact,
+}
+
+impl PathStatus {
+    /// `"clear"` or `"contact"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PathStatus::Clear => "clear",
+            PathStatus::Contact => "contact",
+        }
+    }
+}
+
+/// The result of [`check_path`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathReport {
+    /// Clear or in contact.
+    pub status: PathStatus,
+    /// The earliest contact, if any.
+    pub first_contact: Option<Contact>,
+    /// The smallest clearance at the checked instants (up to the first
+    /// contact); `None` when nothing was checked (no scene, no pairs).
+    pub clearance: Option<Clearance>,
+    /// Exact distance evaluations made.
+    pub queries: usize,
+}
+
+impl PathReport {
+    /// `true` when the path is clear.
+    pub fn is_clear(&self) -> bool {
+        self.status == PathStatus::Clear
+    }
+}
+
+/// The cubic Hermite interpolant of a joint trajectory, with prefix sums of
+/// each joint's total variation.
+pub struct HermitePath<'a> {
+    t: &'a [f64],
+    q: &'a [f64],
+    qd: &'a [f64],
+    n: usize,
+    /// `cum[i * n + j]`: total variation of joint `j` over `[t_0, t_i]`.
+    cum: Vec<f64>,
+}
+
+impl<'a> HermitePath<'a> {
+    /// The interpolant of `traj`; fails if it has no samples, times that do
+    /// not increase, or non-finite values.
+    pub fn new(traj: &'a JointTrajectory) -> Result<HermitePath<'a>, CollisionError> {
+        let n = traj.dof();
+        if traj.is_empty() || traj.q.len() != traj.len() * n || traj.qd.len() != traj.len() * n {
+            return Err(CollisionError::Trajectory(
+                "no samples, or sizes that do not match".into(),
+            ));
+        }
+        if let Some(i) = traj.times.windows(2).position(|w| !(w[1] > w[0])) {
+            return Err(CollisionError::Trajectory(format!(
+                "time {} does not increase",
+                i + 1
+            )));
+        }
+        if !traj
+            .times
+            .iter()
+            .chain(&traj.q)
+            .chain(&traj.qd)
+            .all(|v| v.is_finite())
+        {
+            return Err(CollisionError::Trajectory("non-finite value".into()));
+        }
+        let mut path = HermitePath {
+            t: &traj.times,
+            q: &traj.q,
+            qd: &traj.qd,
+            n,
+            cum: vec![0.0; traj.len() * n],
+        };
+        for i in 0..traj.len() - 1 {
+            for j in 0..n {
+                let v = path.variation(i, j, 0.0, 1.0);
+                path.cum[(i + 1) * n + j] = path.cum[i * n + j] + v;
+            }
+        }
+        Ok(path)
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// `true` if there are no samples (never, once built).
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Time at `s` in `[0, 1]` of interval `i`.
+    #[inline]
+    pub fn time(&self, i: usize, s: f64) -> f64 {
+        if i + 1 >= self.t.len() {
+            return self.t[self.t.len() - 1];
+        }
+        self.t[i] + s * (self.t[i + 1] - self.t[i])
+    }
+
+    /// The cubic `a + b s + c s^2 + d s^3` of joint `j` on interval `i`.
+    #[inline]
+    fn cubic(&self, i: usize, j: usize) -> [f64; 4] {
+        let n = self.n;
+        let h = self.t[i + 1] - self.t[i];
+        let (q0, q1) = (self.q[i * n + j], self.q[(i + 1) * n + j]);
+        let (m0, m1) = (h * self.qd[i * n + j], h * self.qd[(i + 1) * n + j]);
+        [
+            q0,
+            m0,
+            3.0 * (q1 - q0) - 2.0 * m0 - m1,
+            2.0 * (q0 - q1) + m0 + m1,
+        ]
+    }
+
+    /// Joint positions at `s` of interval `i` into `out`.
+    pub fn positions_into(&self, i: usize, s: f64, out: &mut [f64]) {
+        if i + 1 >= self.t.len() {
+            out.copy_from_slice(&self.q[i * self.n..(i + 1) * self.n]);
+            return;
+        }
+        for (j, o) in out.iter_mut().enumerate() {
+            let [a, b, c, d] = self.cubic(i, j);
+            *o = a + s * (b + s * (c + s * d));
+        }
+    }
+
+    /// Total variation of joint `j` on interval `i` between `s0 <= s1`.
+    fn variation(&self, i: usize, j: usize, s0: f64, s1: f64) -> f64 {
+        let [a, b, c, d] = self.cubic(i, j);
+        let f = |s: f64| a + s * (b + s * (c + s * d));
+        // Roots of q_s = b + 2 c s + 3 d s^2 inside (s0, s1).
+        let mut cuts = [s0, s1, s1, s1];
+        let mut k = 1;
+        let (qa, qb, qc) = (3.0 * d, 2.0 * c, b);
+        let mut push = |r: f64| {
+            if r > s0 && r < s1 {
+                cuts[k] = r;
+                k += 1;
+            }
+        };
+        if qa.abs() <= 1e-300 {
+            if qb != 0.0 {
+                push(-qc / qb);
+            }
+        } else {
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc > 0.0 {
+                let sq = disc.sqrt();
+                let t = -0.5 * (qb + qb.signum() * sq);
+                let (r1, r2) = (t / qa, if t != 0.0 { qc / t } else { -qb / qa });
+                let (lo, hi) = if r1 < r2 { (r1, r2) } else { (r2, r1) };
+                push(lo);
+                push(hi);
+            }
+        }
+        cuts[k] = s1;
+        let mut total = 0.0;
+        let mut prev = f(cuts[0]);
+        for &c in &cuts[1..=k] {
+            let v = f(c);
+            total += (v - prev).abs();
+            prev = v;
+        }
+        total
+    }
+
+    /// Largest `|q_j|` the interpolant can reach (samples plus the largest
+    /// interval variation), per joint.
+    fn reach(&self) -> Vec<f64> {
+        let n = self.n;
+        (0..n)
+            .map(|j| {
+                let mut m: f64 = 0.0;
+                let mut v: f64 = 0.0;
+                for i in 0..self.len() {
+                    m = m.max(self.q[i * n + j].abs());
+                    if i + 1 < self.len() {
+                        v = v.max(self.cum[(i + 1) * n + j] - self.cum[i * n + j]);
+                    }
+                }
+                m + v
+            })
+            .collect()
+    }
+
+    /// `sum_j coef_j V_j` from `(i, s)` to `(k, u)`, `(i, s) <= (k, u)`.
+    fn bound(&self, coef: &[(usize, f64)], i: usize, s: f64, k: usize, u: f64) -> f64 {
+        let n = self.n;
+        let mut total = 0.0;
+        for &(j, c) in coef {
+            let v = if i == k {
+                self.variation(i, j, s, u)
+            } else {
+                let mut v =
+                    self.variation(i, j, s, 1.0) + self.cum[k * n + j] - self.cum[(i + 1) * n + j];
+                if u > 0.0 && k + 1 < self.len() {
+                    v += self.variation(k, j, 0.0, u);
+                }
+                v
+            };
+            total += c * v;
+        }
+        total
+    }
+
+    /// The latest `(k, u)` after `(i, s)` with `bound <= budget`, or `None`
+    /// when the whole rest of the path fits.
+    fn advance(
+        &self,
+        coef: &[(usize, f64)],
+        i: usize,
+        s: f64,
+        budget: f64,
+    ) -> Option<(usize, f64)> {
+        let last = self.len() - 1;
+        if i >= last {
+            return None;
+        }
+        // Whole intervals first: the largest boundary k with bound <= budget.
+        if self.bound(coef, i, s, i + 1, 0.0) <= budget {
+            if self.bound(coef, i, s, last, 0.0) <= budget {
+                return None;
+            }
+            let (mut lo, mut hi) = (i + 1, last);
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                if self.bound(coef, i, s, mid, 0.0) <= budget {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let u = self.bisect(|u| self.bound(coef, i, s, lo, u) <= budget, 0.0);
+            return Some((lo, u));
+        }
+        let u = self.bisect(|u| self.bound(coef, i, s, i, u) <= budget, s);
+        Some((i, u))
+    }
+
+    /// The largest `u` in `[from, 1]` with `fits(u)`, given `fits(from)`.
+    fn bisect(&self, fits: impl Fn(f64) -> bool, from: f64) -> f64 {
+        let (mut lo, mut hi) = (from, 1.0);
+        for _ in 0..64 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if fits(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+}
+
+/// What one advancement measures: a body against the scene, or a pair.
+#[derive(Debug, Clone, Copy)]
+enum Target {
+    Scene,
+    Body(usize),
+}
+
+struct Group {
+    body: usize,
+    target: Target,
+    /// (joint, lever) for the joints that move `body` relative to the target.
+    coef: Vec<(usize, f64)>,
+}
+
+/// Reusable buffers for distance evaluations.
+struct Scratch {
+    k: Kinematics,
+    q: Vec<f64>,
+    a: Vec<Pose>,
+    b: Vec<Pose>,
+}
+
+/// The nearest thing to one group's body at the configuration in `k`:
+/// `(distance, what)`.
+fn measure(
+    model: &CollisionModel,
+    scene: &Scene,
+    g: &Group,
+    sc: &mut Scratch,
+) -> Option<(f64, Other)> {
+    model.part_poses(&sc.k, g.body, &mut sc.a);
+    match g.target {
+        Target::Scene => {
+            let aabb = model.aabb(g.body, &sc.a);
+            let parts: Vec<(&SharedShape, Pose)> = model.bodies()[g.body]
+                .parts
+                .iter()
+                .zip(&sc.a)
+                .map(|(p, pose)| (&p.shape, *pose))
+                .collect();
+            scene
+                .closest(&parts, &aabb)
+                .map(|(d, i)| (d, Other::Obstacle(scene.obstacles()[i].name.clone())))
+        }
+        Target::Body(o) => {
+            model.part_poses(&sc.k, o, &mut sc.b);
+            let d = model.pair_distance(g.body, &sc.a, o, &sc.b);
+            Some((d, Other::Link(model.bodies()[o].link.clone())))
+        }
+    }
+}
+
+/// Intrusion into the padding of one group's body and `with` at the
+/// configuration in `k`.
+fn intrusion(
+    model: &CollisionModel,
+    scene: &Scene,
+    g: &Group,
+    with: &Other,
+    padding: f64,
+    sc: &mut Scratch,
+) -> f64 {
+    model.part_poses(&sc.k, g.body, &mut sc.a);
+    let (distance, depth) = match g.target {
+        Target::Scene => {
+            let Some(i) = scene.obstacles().iter().position(|o| o.name == with.name()) else {
+                return 0.0;
+            };
+            let parts = &model.bodies()[g.body].parts;
+            let d = parts
+                .iter()
+                .zip(&sc.a)
+                .map(|(p, pose)| scene.distance_to(i, pose, &p.shape))
+                .fold(f64::INFINITY, f64::min);
+            let depth = parts
+                .iter()
+                .zip(&sc.a)
+                .map(|(p, pose)| scene.depth_in(i, pose, &p.shape))
+                .fold(0.0, f64::max);
+            (d, depth)
+        }
+        Target::Body(o) => {
+            model.part_poses(&sc.k, o, &mut sc.b);
+            (
+                model.pair_distance(g.body, &sc.a, o, &sc.b),
+                model.pair_depth(g.body, &sc.a, o, &sc.b),
+            )
+        }
+    };
+    if distance > 0.0 {
+        padding - distance
+    } else {
+        padding + depth
+    }
+}
+
+/// Checks the path of `traj` (joint trajectory of `chain`) against `scene`
+/// and, unless disabled, the model's self-collision pairs.
+pub fn check_path(
+    model: &CollisionModel,
+    scene: &Scene,
+    chain: &Chain,
+    traj: &JointTrajectory,
+    options: &PathCheckOptions,
+) -> Result<PathReport, CollisionError> {
+    if !(options.padding >= 0.0 && options.padding.is_finite()) {
+        return Err(CollisionError::InvalidValue {
+            field: "padding",
+            value: options.padding,
+        });
+    }
+    let f = options.advance_fraction;
+    if !(f > 0.0 && f <= 1.0) {
+        return Err(CollisionError::InvalidValue {
+            field: "advance_fraction",
+            value: f,
+        });
+    }
+    if traj.dof() != chain.dof() {
+        return Err(CollisionError::Trajectory(format!(
+            "{} joints, the chain has {}",
+            traj.dof(),
+            chain.dof()
+        )));
+    }
+    let path = HermitePath::new(traj)?;
+    let reach = path.reach();
+    let groups = groups(model, scene, options.self_collision, &reach);
+    let mut sc = Scratch {
+        k: chain.kinematics(),
+        q: vec![0.0; chain.dof()],
+        a: Vec::new(),
+        b: Vec::new(),
+    };
+    let mut queries = 0;
+    let mut first: Option<(f64, usize, usize, f64, Other)> = None; // (t, group, i, s, with)
+    let mut clearance: Option<Clearance> = None;
+    let mut lower_all = f64::INFINITY;
+    for (gi, g) in groups.iter().enumerate() {
+        let (mut i, mut s) = (0usize, 0.0f64);
+        let mut lower = f64::INFINITY;
+        for step in 0.. {
+            if step == tolerances::MAX_ADVANCE_STEPS {
+                return Err(CollisionError::NoProgress {
+                    t: path.time(i, s),
+                    link: model.bodies()[g.body].link.clone(),
+                });
+            }
+            let t = path.time(i, s);
+            if first.as_ref().is_some_and(|c| t >= c.0) {
+                break;
+            }
+            path.positions_into(i, s, &mut sc.q);
+            chain.kinematics_into(&sc.q, &mut sc.k);
+            let Some((d, with)) = measure(model, scene, g, &mut sc) else {
+                break;
+            };
+            queries += 1;
+            if clearance.as_ref().is_none_or(|c| d < c.min) {
+                clearance = Some(Clearance {
+                    min: d,
+                    t,
+                    link: model.bodies()[g.body].link.clone(),
+                    with: with.clone(),
+                    lower_bound: 0.0,
+                });
+            }
+            let free = d - options.padding;
+            if free <= tolerances::CONTACT_DISTANCE {
+                first = Some((t, gi, i, s, with));
+                lower = lower.min(d);
+                break;
+            }
+            let budget = f * free;
+            lower = lower.min(d - budget);
+            match path.advance(&g.coef, i, s, budget) {
+                None => break,
+                Some((k, u)) => {
+                    if (k, u) == (i, s) {
+                        return Err(CollisionError::NoProgress {
+                            t,
+                            link: model.bodies()[g.body].link.clone(),
+                        });
+                    }
+                    (i, s) = (k, u);
+                }
+            }
+        }
+        lower_all = lower_all.min(lower);
+    }
+    let first_contact = first.map(|(t, gi, i, s, with)| {
+        let g = &groups[gi];
+        let mut depth: f64 = f64::NEG_INFINITY;
+        // The contact instant, then the samples after it while it lasts.
+        let at = |sc: &mut Scratch, i: usize, s: f64| {
+            path.positions_into(i, s, &mut sc.q);
+            chain.kinematics_into(&sc.q, &mut sc.k);
+            intrusion(model, scene, g, &with, options.padding, sc)
+        };
+        depth = depth.max(at(&mut sc, i, s));
+        for k in i + 1..path.len() {
+            let e = at(&mut sc, k, 0.0);
+            if e < 0.0 {
+                break;
+            }
+            depth = depth.max(e);
+        }
+        Contact {
+            t,
+            link: model.bodies()[g.body].link.clone(),
+            with,
+            depth: depth.max(0.0),
+        }
+    });
+    if let Some(c) = clearance.as_mut() {
+        c.lower_bound = lower_all.max(0.0).min(c.min);
+    }
+    Ok(PathReport {
+        status: if first_contact.is_some() {
+            PathStatus::Contact
+        } else {
+            PathStatus::Clear
+        },
+        first_contact,
+        clearance,
+        queries,
+    })
+}
+
+/// The advancement groups: every moving body against the scene, then the
+/// self-collision pairs.
+fn groups(
+    model: &CollisionModel,
+    scene: &Scene,
+    self_collision: bool,
+    reach: &[f64],
+) -> Vec<Group> {
+    let bodies = model.bodies();
+    let coef = |body: usize, from: usize| -> Vec<(usize, f64)> {
+        let b = &bodies[body];
+        (from..b.frame)
+            .map(|j| {
+                let l = if model.is_prismatic(j) {
+                    1.0
+                } else {
+                    model.lever(j, b.frame, b.radius, reach)
+                };
+                (j, l)
+            })
+            .collect()
+    };
+    let mut out = Vec::new();
+    if !scene.is_empty() {
+        for (i, b) in bodies.iter().enumerate() {
+            if b.frame > 0 {
+                out.push(Group {
+                    body: i,
+                    target: Target::Scene,
+                    coef: coef(i, 0),
+                });
+            }
+        }
+    }
+    if self_collision {
+        for &(a, b) in model.pairs() {
+            let (a, b) = if bodies[a].frame < bodies[b].frame {
+                (a, b)
+            } else {
+                (b, a)
+            };
+            out.push(Group {
+                body: b,
+                target: Target::Body(a),
+                coef: coef(b, bodies[a].frame),
+            });
+        }
+    }
+    out
+}
+
+/// The smallest clearance at one configuration (already in `k`): every
+/// moving body against the scene and, if asked, every self-collision pair.
+/// `None` when there is nothing to measure.
+pub fn configuration_clearance(
+    model: &CollisionModel,
+    scene: &Scene,
+    k: &Kinematics,
+    self_collision: bool,
+) -> Option<(f64, String, Other)> {
+    let reach = vec![0.0; k.axes.len()];
+    let groups = groups(model, scene, self_collision, &reach);
+    let mut sc = Scratch {
+        k: k.clone(),
+        q: Vec::new(),
+        a: Vec::new(),
+        b: Vec::new(),
+    };
+    let mut best: Option<(f64, String, Other)> = None;
+    for g in &groups {
+        if let Some((d, with)) = measure(model, scene, g, &mut sc) {
+            if best.as_ref().is_none_or(|b| d < b.0) {
+                best = Some((d, model.bodies()[g.body].link.clone(), with));
+            }
+        }
+    }
+    best
+}
