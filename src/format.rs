@@ -5,6 +5,9 @@
 //! (any JSON value, echoed back). Out: `{"id":..,"T":..,"r0":[..],"case":..,
 //! "c":[c1,c2,c3,c4],"iterations":..}` or `{"id":..,"error":{"kind":..,"message":..}}`.
 
+pub mod plan;
+pub mod scene;
+
 use crate::dynamic::AnySolution;
 use crate::solver::Case;
 use serde::Serialize;
@@ -285,4 +288,84 @@ pub fn error_line(id: Option<Value>, kind: &'static str, message: String) -> Str
         error: ErrorBody { kind, message },
     })
     .unwrap_or_else(|e| format!("{{\"error\":{{\"kind\":\"internal\",\"message\":\"{e}\"}}}}"))
+}
+
+/// Why a JSON file (scene, plan) could not be used.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FileError {
+    /// The file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The file is not valid JSON.
+    #[error("{path}: invalid JSON at line {line}, column {column}: {message}")]
+    Json {
+        /// The file.
+        path: std::path::PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// A field is missing, of the wrong type or out of range.
+    #[error("{path}: {field}: {message}")]
+    Invalid {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Where in the file, e.g. `obstacles[2] (`post`).radius`.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The collision layer rejected what the file describes (a mesh that
+    /// cannot be read, say).
+    #[error("{path}: {source}")]
+    Collision {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The collision error.
+        source: crate::collision::CollisionError,
+    },
+    /// The robot, SRDF or chain the file names could not be loaded.
+    #[error("{path}: {source}")]
+    Planner {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The error.
+        source: crate::planner::PlannerError,
+    },
+}
+
+impl FileError {
+    /// A short machine-readable name of the error kind.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            FileError::Io { .. } => "io",
+            FileError::Json { .. } => "invalid_json",
+            FileError::Invalid { .. } => "invalid_field",
+            FileError::Collision { source, .. } => source.kind(),
+            FileError::Planner { source, .. } => source.kind(),
+        }
+    }
+}
+
+/// Reads a whole JSON file.
+pub(crate) fn read_json(path: &std::path::Path) -> Result<Value, FileError> {
+    let text = std::fs::read(path).map_err(|source| FileError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_slice(&text).map_err(|e| FileError::Json {
+        path: path.to_path_buf(),
+        line: e.line(),
+        column: e.column(),
+        message: e.to_string(),
+    })
 }

@@ -34,6 +34,7 @@ pub mod dynamic;
 pub mod error;
 pub mod format;
 pub mod plane;
+pub mod planner;
 pub mod rng;
 pub mod robot;
 pub mod solver;

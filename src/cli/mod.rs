@@ -2,6 +2,7 @@
 //! binary (`src/main.rs`) only parses arguments and reports errors.
 
 mod bench;
+mod plan;
 pub mod robot;
 mod solve;
 mod trajectory;
@@ -130,6 +131,25 @@ pub enum Command {
         /// Write the joint trajectory here as CSV (t, q, qd, qdd per joint).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Check the move against this scene file (JSON obstacles) and the
+        /// robot itself; exit status 1 on a contact.
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// With --scene: anything closer than this (m) is a contact.
+        #[arg(long, default_value_t = 0.0)]
+        padding: f64,
+    },
+    /// Plan a move from a plan file (robot, SRDF, scene, start, goal):
+    /// minimum-time solve, joint trajectory, limit and collision checks, and
+    /// a detour through via points when the direct move collides. Prints a
+    /// JSON report; exit status 0 for a collision-free plan within the
+    /// limits, 1 when none was found, 2 for bad input.
+    Plan {
+        /// The plan file (JSON).
+        file: PathBuf,
+        /// Write the trajectory here as CSV (t, tip x..az, q, qd, qdd per joint).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Time the solver on seeded random 3-D moves (w0, z0 uniform in [-1, 1]^3,
     /// rbar = 2, splitmix64) and print one JSON object.
@@ -159,6 +179,28 @@ pub enum RobotCommand {
         /// Joint-space samples for the workspace estimate.
         #[arg(long, default_value_t = 1_000_000)]
         samples: usize,
+    },
+    /// Write an SRDF that disables the self-collision pairs never worth
+    /// checking (adjacent, in contact at the default pose, always or never in
+    /// contact over N random configurations), as MoveIt's setup assistant does.
+    Srdf {
+        /// The URDF file.
+        urdf: PathBuf,
+        /// Base link of the chain (default: the root link).
+        #[arg(long)]
+        base: Option<String>,
+        /// Tip link of the chain (default: the deepest leaf link).
+        #[arg(long)]
+        tip: Option<String>,
+        /// Random configurations sampled (N).
+        #[arg(long, default_value_t = 10_000)]
+        samples: usize,
+        /// Seed of the sampler.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Write the SRDF here (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -200,6 +242,15 @@ pub enum CliError {
     /// The robot model could not be loaded or used.
     #[error("{0}")]
     Robot(#[from] crate::RobotError),
+    /// Collision geometry, a scene or an SRDF could not be built.
+    #[error("{0}")]
+    Collision(#[from] crate::CollisionError),
+    /// A scene or plan file could not be used.
+    #[error("{0}")]
+    File(#[from] crate::format::FileError),
+    /// The planner rejected the request.
+    #[error("{0}")]
+    Planner(#[from] crate::planner::PlannerError),
 }
 
 /// Opens `file` (or standard input) for reading lines; returns the name to
@@ -236,6 +287,25 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                     samples,
                 },
         } => robot::info(&urdf, base.as_deref(), tip.as_deref(), samples),
+        Command::Robot {
+            command:
+                RobotCommand::Srdf {
+                    urdf,
+                    base,
+                    tip,
+                    samples,
+                    seed,
+                    out,
+                },
+        } => robot::srdf(
+            &urdf,
+            base.as_deref(),
+            tip.as_deref(),
+            samples,
+            seed,
+            out.as_deref(),
+        ),
+        Command::Plan { file, out } => plan::run(&file, out.as_deref()),
         Command::Fk { chain, file } => robot::stream_chain(
             &chain.robot,
             chain.base.as_deref(),
@@ -260,6 +330,8 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             free_orientation,
             orientation,
             out,
+            scene,
+            padding,
         } => {
             let rbar = match rbar.as_str() {
                 "auto" => None,
@@ -279,6 +351,8 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                 free: free_orientation,
                 orientation: orientation.as_deref(),
                 out: out.as_deref(),
+                scene: scene.as_deref(),
+                padding,
             })
         }
     }

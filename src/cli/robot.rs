@@ -3,6 +3,10 @@
 //! bad line yields an error record and the rest goes on.
 
 use super::{CliError, EXIT_OK, EXIT_RECORD_ERRORS};
+use crate::collision::srdf::{generate, Srdf, SrdfOptions};
+use crate::collision::{
+    check_path, CollisionModel, MeshMode, ModelOptions, PathCheckOptions, PathReport,
+};
 use crate::format::{error_line, parse_fk, parse_ik, record_line, JointsRecord, PoseRecord};
 use crate::robot::ik::{self, IkOptions, IkStatus, Target};
 use crate::robot::motion::{follow, JointTrajectory, LimitReport, Orientation, Violation};
@@ -259,6 +263,10 @@ pub struct MoveArgs<'a> {
     pub orientation: Option<&'a [f64]>,
     /// CSV output for the joint trajectory.
     pub out: Option<&'a Path>,
+    /// Scene file to check the move against.
+    pub scene: Option<&'a Path>,
+    /// Contact padding (m) for the scene check.
+    pub padding: f64,
 }
 
 fn vec3(field: &str, v: &[f64]) -> Result<Vector3<f64>, CliError> {
@@ -271,11 +279,11 @@ fn vec3(field: &str, v: &[f64]) -> Result<Vector3<f64>, CliError> {
     }
 }
 
-fn violation_json(v: &Violation) -> Value {
+pub(super) fn violation_json(v: &Violation) -> Value {
     json!({"t": v.t, "joint": v.name, "limit_kind": v.kind.name(), "value": v.value, "limit": v.limit})
 }
 
-fn report_json(r: &LimitReport) -> Value {
+pub(super) fn report_json(r: &LimitReport) -> Value {
     json!({
         "ok": r.ok(),
         "first_violation": r.first_violation.as_ref().map(violation_json),
@@ -297,8 +305,18 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
             a.rate
         )));
     }
-    let (_, chain) = load_chain(a.urdf, a.base, a.tip)?;
+    let (robot, chain) = load_chain(a.urdf, a.base, a.tip)?;
     chain.check_joints("q0", a.q0)?;
+    if !(a.padding >= 0.0 && a.padding.is_finite()) {
+        return Err(CliError::Argument(format!(
+            "--padding must be non-negative and finite, got {}",
+            a.padding
+        )));
+    }
+    let scene = match a.scene {
+        Some(path) => Some(crate::format::scene::read_scene(path, MeshMode::default())?),
+        None => None,
+    };
     let goal = vec3("goal", a.goal)?;
     let v0 = a.v0.map_or(Ok(Vector3::zeros()), |v| vec3("v0", v))?;
     let orientation = match (a.free, a.orientation) {
@@ -332,6 +350,17 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
     }
     let traj: JointTrajectory = follow(&chain, &plan, &goal, a.q0, orientation, a.rate)?;
     let report = traj.check_limits(&chain);
+    let collision = match &scene {
+        Some(scene) => {
+            let model = collision_model(&robot, &chain, a.urdf)?;
+            let options = PathCheckOptions {
+                padding: a.padding,
+                ..PathCheckOptions::default()
+            };
+            Some(check_path(&model, scene, &chain, &traj, &options)?)
+        }
+        None => None,
+    };
     if let Some(path) = a.out {
         let file = std::fs::File::create(path).map_err(|source| CliError::Read {
             path: path.display().to_string(),
@@ -358,14 +387,67 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
         "max_position_error": traj.max_position_error,
         "max_orientation_error": traj.max_orientation_error,
         "limits": report_json(&report),
+        "collision": collision.as_ref().map(super::plan::collision_json),
         "trajectory_csv": a.out.map(|p| p.display().to_string()),
     });
     let mut w = std::io::stdout().lock();
     serde_json::to_writer_pretty(&mut w, &summary).map_err(std::io::Error::from)?;
     writeln!(w)?;
-    Ok(if report.ok() {
-        EXIT_OK
-    } else {
-        EXIT_RECORD_ERRORS
-    })
+    Ok(
+        if report.ok() && collision.as_ref().is_none_or(PathReport::is_clear) {
+            EXIT_OK
+        } else {
+            EXIT_RECORD_ERRORS
+        },
+    )
+}
+
+/// The collision model of `chain`, with the pairs disabled by the SRDF
+/// beside the URDF (same name, `.srdf`) when there is one.
+fn collision_model(robot: &Robot, chain: &Chain, urdf: &Path) -> Result<CollisionModel, CliError> {
+    let mut model = CollisionModel::new(robot, chain, &ModelOptions::default())?;
+    let srdf = urdf.with_extension("srdf");
+    if srdf.is_file() {
+        model.disable_pairs(&Srdf::from_file(&srdf)?.pairs())?;
+    }
+    Ok(model)
+}
+
+/// `tangent robot srdf`: the disabled self-collision pairs by MoveIt's rules.
+pub(super) fn srdf(
+    urdf: &Path,
+    base: Option<&str>,
+    tip: Option<&str>,
+    samples: usize,
+    seed: u64,
+    out: Option<&Path>,
+) -> Result<u8, CliError> {
+    if samples == 0 {
+        return Err(CliError::Argument("--samples must be at least 1".into()));
+    }
+    let (robot, chain) = load_chain(urdf, base, tip)?;
+    let model = CollisionModel::new(&robot, &chain, &ModelOptions::default())?;
+    let options = SrdfOptions {
+        samples,
+        seed,
+        ..SrdfOptions::default()
+    };
+    let srdf = generate(&robot.name, &chain, &model, &options)?;
+    let mut comments = options.describe();
+    comments.push(format!(
+        "Chain {} -> {}; {} bodies with collision geometry, {} pairs disabled.",
+        chain.base(),
+        chain.tip(),
+        model.bodies().len(),
+        srdf.disabled.len()
+    ));
+    let text = srdf.to_xml(&comments);
+    match out {
+        Some(path) => std::fs::write(path, text).map_err(|source| CliError::Read {
+            path: path.display().to_string(),
+            source,
+        })?,
+        None => std::io::stdout().lock().write_all(text.as_bytes())?,
+    }
+    Ok(EXIT_OK)
 }

@@ -357,11 +357,9 @@ impl CollisionModel {
     /// travel included, plus the body's radius about its frame. `reach`
     /// replaces an unbounded prismatic joint's limits by the largest `|q|`
     /// the trajectory reaches.
+    #[allow(clippy::needless_range_loop)] // three arrays indexed by joint
     pub(crate) fn lever(&self, j: usize, f: usize, radius: f64, reach: &[f64]) -> f64 {
-        let mut l = radius;
-        for i in j + 1..f {
-            l += self.offsets[i];
-        }
+        let mut l = radius + self.offsets[j + 1..f].iter().sum::<f64>();
         for i in j + 1..f {
             if self.prismatic[i] {
                 let r = self.prismatic_reach[i];

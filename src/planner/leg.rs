@@ -1,0 +1,190 @@
+//! One leg of a move: an exact minimum-time solve from a joint
+//! configuration (and tip velocity) to a tip position, followed in joint
+//! space and checked against the joint limits, at a given or the largest
+//! feasible `rbar`.
+//!
+//! From rest the largest feasible `rbar` has a closed form: the path is the
+//! same segment for every bound and the time law scales (joint speeds like
+//! `sqrt(rbar)`, accelerations like `rbar`), so one reference trajectory
+//! gives `rbar* = r_ref * min_j min((v_j / max|q_j'|)^2, a_j / max|q_j''|)`.
+//! It is then sampled at the output rate and checked; a sample that still
+//! exceeds a limit (the peaks fall between reference samples) lowers the
+//! bound by [`RBAR_BRACKET`](crate::tolerances::RBAR_BRACKET) until every
+//! sample holds. From a moving start the path depends on `rbar`, and
+//! [`max_rbar`] bisects.
+
+use crate::error::RobotError;
+use crate::robot::motion::{follow, JointTrajectory, LimitReport, Orientation, Violation};
+use crate::robot::rbar::{max_rbar, RbarOptions};
+use crate::robot::Chain;
+use crate::solver::Solution;
+use crate::tolerances;
+use nalgebra::Vector3;
+
+/// How the acceleration bound of a move is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rbar {
+    /// This bound (m/s^2).
+    Fixed(f64),
+    /// The largest bound that keeps every joint within its limits.
+    Auto,
+}
+
+/// A leg that could be planned and followed.
+#[derive(Debug, Clone)]
+pub struct Leg {
+    /// The exact plan (positions relative to `goal`).
+    pub plan: Solution<3>,
+    /// The leg's goal (base frame).
+    pub goal: Vector3<f64>,
+    /// The bound it was planned with (m/s^2).
+    pub rbar: f64,
+    /// Its joint trajectory at the output rate.
+    pub trajectory: JointTrajectory,
+    /// The joint limit check of that trajectory.
+    pub limits: LimitReport,
+    /// The limit that binds just above `rbar` (auto only).
+    pub binding: Option<Violation>,
+}
+
+/// The outcome of [`plan_leg`].
+#[derive(Debug, Clone)]
+pub enum LegOutcome {
+    /// Planned and followed (check [`Leg::limits`]).
+    Planned(Box<Leg>),
+    /// The tip cannot follow the straight plan (a singularity, or the goal
+    /// is outside the reachable set): the reason.
+    Unreachable(String),
+    /// No bound keeps the move within the joint limits (auto): the reason.
+    NoFeasibleRbar(String),
+}
+
+/// Samples per move of the reference trajectory of the closed-form bound.
+const REFERENCE_SAMPLES: f64 = 2000.0;
+
+/// Plans one leg from `q0` (tip velocity `v0`) to `goal`.
+pub fn plan_leg(
+    chain: &Chain,
+    q0: &[f64],
+    v0: &Vector3<f64>,
+    goal: &Vector3<f64>,
+    orientation: Orientation,
+    rbar: Rbar,
+    rate_hz: f64,
+) -> Result<LegOutcome, RobotError> {
+    let start = chain.fk(q0)?.translation.vector;
+    let w0 = start - goal;
+    let run =
+        |r: f64, rate: f64| -> Result<Result<(Solution<3>, JointTrajectory), String>, RobotError> {
+            let plan = crate::solve(&w0, v0, r)?;
+            match follow(chain, &plan, goal, q0, orientation, rate) {
+                Ok(t) => Ok(Ok((plan, t))),
+                Err(e @ RobotError::TrackingLost { .. }) => Ok(Err(e.to_string())),
+                Err(e) => Err(e),
+            }
+        };
+    let finish = |plan: Solution<3>, r: f64, trajectory: JointTrajectory, binding| {
+        let limits = trajectory.check_limits(chain);
+        LegOutcome::Planned(Box::new(Leg {
+            plan,
+            goal: *goal,
+            rbar: r,
+            trajectory,
+            limits,
+            binding,
+        }))
+    };
+    let bisect = || -> Result<LegOutcome, RobotError> {
+        let options = RbarOptions {
+            output_rate_hz: Some(rate_hz),
+            ..RbarOptions::default()
+        };
+        match max_rbar(chain, q0, v0, goal, orientation, &options) {
+            Ok(found) => {
+                let plan = crate::solve(&w0, v0, found.rbar)?;
+                Ok(finish(plan, found.rbar, found.trajectory, found.binding))
+            }
+            Err(RobotError::NoFeasibleRbar { violation, .. }) => {
+                Ok(LegOutcome::NoFeasibleRbar(violation))
+            }
+            Err(e) => Err(e),
+        }
+    };
+    match rbar {
+        Rbar::Fixed(r) => Ok(match run(r, rate_hz)? {
+            Ok((plan, t)) => finish(plan, r, t, None),
+            Err(why) => LegOutcome::Unreachable(why),
+        }),
+        Rbar::Auto if *v0 != Vector3::zeros() => bisect(),
+        Rbar::Auto => {
+            let defaults = RbarOptions::default();
+            let reference = 1.0;
+            let t_ref = crate::solve(&w0, v0, reference)?.t_final();
+            let rate = if t_ref > 0.0 {
+                REFERENCE_SAMPLES / t_ref
+            } else {
+                1.0
+            };
+            let (_, traj) = match run(reference, rate)? {
+                Ok(x) => x,
+                Err(why) => return Ok(LegOutcome::Unreachable(why)),
+            };
+            let mut scale = f64::INFINITY;
+            let mut binding = None;
+            for i in 0..traj.len() {
+                for (j, joint) in chain.joints().iter().enumerate() {
+                    let l = &joint.limits;
+                    let (v, a) = (traj.qd_at(i)[j].abs(), traj.qdd_at(i)[j].abs());
+                    for (kind, s, value, limit) in [
+                        (
+                            crate::robot::LimitKind::Velocity,
+                            (l.velocity / v).powi(2),
+                            v,
+                            l.velocity,
+                        ),
+                        (
+                            crate::robot::LimitKind::Acceleration,
+                            l.acceleration / a,
+                            a,
+                            l.acceleration,
+                        ),
+                    ] {
+                        if s < scale {
+                            scale = s;
+                            binding = Some(Violation {
+                                t: traj.times[i],
+                                joint: j,
+                                name: joint.name.clone(),
+                                kind,
+                                value,
+                                limit,
+                            });
+                        }
+                    }
+                }
+            }
+            let mut r =
+                (reference * scale * (1.0 - tolerances::RBAR_BRACKET)).min(defaults.highest);
+            if !(r >= defaults.lowest) {
+                return Ok(LegOutcome::NoFeasibleRbar(format!(
+                    "the largest bound within the joint limits is {r:e} m/s^2, below {:e}",
+                    defaults.lowest
+                )));
+            }
+            for _ in 0..50 {
+                match run(r, rate_hz)? {
+                    Ok((plan, t)) => {
+                        let limits = t.check_limits(chain);
+                        if limits.ok() || r <= defaults.lowest {
+                            return Ok(finish(plan, r, t, binding.clone()));
+                        }
+                    }
+                    Err(why) => return Ok(LegOutcome::Unreachable(why)),
+                }
+                r = (r * (1.0 - tolerances::RBAR_BRACKET)).max(defaults.lowest);
+            }
+            // The samples keep a violation as the bound falls: bisect instead.
+            bisect()
+        }
+    }
+}
