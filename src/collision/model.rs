@@ -377,7 +377,17 @@ impl CollisionModel {
 
 /// Exact distance between two shapes (0 when they touch or overlap). A
 /// shape pair that parry cannot measure counts as touching (conservative).
+///
+/// Two boxes are measured by GJK on their support maps, not by parry's
+/// dedicated cuboid-cuboid closest points, which in parry 0.31.1 can
+/// overestimate the separation (dimforge/parry#431; reproduced in
+/// `tests/collision_inputs.rs`), and an overestimate would void the
+/// path check's certificate.
 pub(crate) fn shape_distance(p1: &Pose, s1: &SharedShape, p2: &Pose, s2: &SharedShape) -> f64 {
+    if let (Some(c1), Some(c2)) = (s1.as_cuboid(), s2.as_cuboid()) {
+        let pos12 = p1.inv_mul(p2);
+        return parry3d_f64::query::details::distance_support_map_support_map(&pos12, c1, c2);
+    }
     parry3d_f64::query::distance(p1, &**s1, p2, &**s2).map_or(0.0, |d| d.distance)
 }
 
