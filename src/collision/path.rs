@@ -167,6 +167,8 @@ pub struct HermitePath<'a> {
     n: usize,
     /// `cum[i * n + j]`: total variation of joint `j` over `[t_0, t_i]`.
     cum: Vec<f64>,
+    /// `monotone[i * n + j]`: joint `j` keeps its direction on interval `i`.
+    monotone: Vec<bool>,
 }
 
 impl<'a> HermitePath<'a> {
@@ -200,10 +202,17 @@ impl<'a> HermitePath<'a> {
             qd: &traj.qd,
             n,
             cum: vec![0.0; traj.len() * n],
+            monotone: vec![false; traj.len() * n],
         };
         for i in 0..traj.len() - 1 {
             for j in 0..n {
-                let v = path.variation(i, j, 0.0, 1.0);
+                let monotone = path.is_monotone(i, j);
+                path.monotone[i * n + j] = monotone;
+                let v = if monotone {
+                    (path.q[(i + 1) * n + j] - path.q[i * n + j]).abs()
+                } else {
+                    path.variation(i, j, 0.0, 1.0)
+                };
                 path.cum[(i + 1) * n + j] = path.cum[i * n + j] + v;
             }
         }
@@ -256,10 +265,29 @@ impl<'a> HermitePath<'a> {
         }
     }
 
+    /// `true` when joint `j`'s rate keeps its sign on interval `i` (decided
+    /// from the rate at both ends and at the quadratic's vertex): its
+    /// variation there is then a difference of two positions.
+    #[inline]
+    fn is_monotone(&self, i: usize, j: usize) -> bool {
+        let [_, b, c, d] = self.cubic(i, j);
+        // q_s = b + 2 c s + 3 d s^2.
+        let (qa, qb) = (3.0 * d, 2.0 * c);
+        let end = b + qb + qa;
+        if b * end < 0.0 {
+            return false;
+        }
+        let vertex = if qa != 0.0 { -qb / (2.0 * qa) } else { -1.0 };
+        !(vertex > 0.0 && vertex < 1.0) || (b + vertex * (qb + vertex * qa)) * (b + end) >= 0.0
+    }
+
     /// Total variation of joint `j` on interval `i` between `s0 <= s1`.
     fn variation(&self, i: usize, j: usize, s0: f64, s1: f64) -> f64 {
         let [a, b, c, d] = self.cubic(i, j);
         let f = |s: f64| a + s * (b + s * (c + s * d));
+        if self.monotone.get(i * self.n + j).copied().unwrap_or(false) {
+            return (f(s1) - f(s0)).abs();
+        }
         // Roots of q_s = b + 2 c s + 3 d s^2 inside (s0, s1).
         let mut cuts = [s0, s1, s1, s1];
         let mut k = 1;
@@ -315,24 +343,19 @@ impl<'a> HermitePath<'a> {
             .collect()
     }
 
-    /// `sum_j coef_j V_j` from `(i, s)` to `(k, u)`, `(i, s) <= (k, u)`.
-    fn bound(&self, coef: &[(usize, f64)], i: usize, s: f64, k: usize, u: f64) -> f64 {
+    /// `sum_j coef_j V_j` over `[s, u]` of interval `i`.
+    fn bound_within(&self, coef: &[(usize, f64)], i: usize, s: f64, u: f64) -> f64 {
+        coef.iter()
+            .map(|&(j, c)| c * self.variation(i, j, s, u))
+            .sum()
+    }
+
+    /// `sum_j coef_j V_j` from the start of interval `k0` to that of `k`.
+    fn bound_between(&self, coef: &[(usize, f64)], k0: usize, k: usize) -> f64 {
         let n = self.n;
-        let mut total = 0.0;
-        for &(j, c) in coef {
-            let v = if i == k {
-                self.variation(i, j, s, u)
-            } else {
-                let mut v =
-                    self.variation(i, j, s, 1.0) + self.cum[k * n + j] - self.cum[(i + 1) * n + j];
-                if u > 0.0 && k + 1 < self.len() {
-                    v += self.variation(k, j, 0.0, u);
-                }
-                v
-            };
-            total += c * v;
-        }
-        total
+        coef.iter()
+            .map(|&(j, c)| c * (self.cum[k * n + j] - self.cum[k0 * n + j]))
+            .sum()
     }
 
     /// The latest `(k, u)` after `(i, s)` with `bound <= budget`, or `None`
@@ -348,33 +371,37 @@ impl<'a> HermitePath<'a> {
         if i >= last {
             return None;
         }
-        // Whole intervals first: the largest boundary k with bound <= budget.
-        if self.bound(coef, i, s, i + 1, 0.0) <= budget {
-            if self.bound(coef, i, s, last, 0.0) <= budget {
-                return None;
-            }
-            let (mut lo, mut hi) = (i + 1, last);
-            while hi - lo > 1 {
-                let mid = (lo + hi) / 2;
-                if self.bound(coef, i, s, mid, 0.0) <= budget {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            let u = self.bisect(|u| self.bound(coef, i, s, lo, u) <= budget, 0.0);
-            return Some((lo, u));
+        // The rest of interval i, then whole intervals up to boundary k.
+        let head = self.bound_within(coef, i, s, 1.0);
+        if head > budget {
+            let u = self.bisect(|u| self.bound_within(coef, i, s, u) <= budget, s);
+            return Some((i, u));
         }
-        let u = self.bisect(|u| self.bound(coef, i, s, i, u) <= budget, s);
-        Some((i, u))
+        if head + self.bound_between(coef, i + 1, last) <= budget {
+            return None;
+        }
+        let (mut lo, mut hi) = (i + 1, last);
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if head + self.bound_between(coef, i + 1, mid) <= budget {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let rest = budget - head - self.bound_between(coef, i + 1, lo);
+        let u = self.bisect(|u| self.bound_within(coef, lo, 0.0, u) <= rest, 0.0);
+        Some((lo, u))
     }
 
     /// The largest `u` in `[from, 1]` with `fits(u)`, given `fits(from)`.
     fn bisect(&self, fits: impl Fn(f64) -> bool, from: f64) -> f64 {
         let (mut lo, mut hi) = (from, 1.0);
+        // To 1e-9 of the interval, or to the last bit when the step is
+        // smaller than that (close to a contact).
         for _ in 0..64 {
             let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
+            if mid <= lo || mid >= hi || (hi - lo < 1e-9 && lo > from) {
                 break;
             }
             if fits(mid) {
@@ -513,7 +540,16 @@ pub fn check_path(
         )));
     }
     let path = HermitePath::new(traj)?;
-    let reach = path.reach();
+    // The travel of unbounded prismatic joints, needed only for the levers.
+    let unbounded = (0..chain.dof()).any(|j| {
+        chain.joints()[j].is_prismatic() && !chain.joints()[j].limits.lower.is_finite()
+            || chain.joints()[j].is_prismatic() && !chain.joints()[j].limits.upper.is_finite()
+    });
+    let reach = if unbounded {
+        path.reach()
+    } else {
+        vec![0.0; chain.dof()]
+    };
     let groups = groups(model, scene, options.self_collision, &reach);
     let mut sc = Scratch {
         k: chain.kinematics(),

@@ -14,7 +14,9 @@
 //! [`max_rbar`] bisects.
 
 use crate::error::RobotError;
-use crate::robot::motion::{follow, JointTrajectory, LimitReport, Orientation, Violation};
+use crate::robot::motion::{
+    follow, JointTrajectory, LimitKind, LimitReport, Orientation, Violation,
+};
 use crate::robot::rbar::{max_rbar, RbarOptions};
 use crate::robot::Chain;
 use crate::solver::Solution;
@@ -59,8 +61,46 @@ pub enum LegOutcome {
     NoFeasibleRbar(String),
 }
 
-/// Samples per move of the reference trajectory of the closed-form bound.
-const REFERENCE_SAMPLES: f64 = 2000.0;
+/// Samples per move of the reference trajectory of the closed-form bound
+/// (its first guess; the output-rate samples then refine it).
+const REFERENCE_SAMPLES: f64 = 200.0;
+
+/// The factor by which the bound of a rest-to-rest trajectory can grow
+/// before a sample reaches a velocity or acceleration limit (speeds scale
+/// like `sqrt(rbar)`, accelerations like `rbar`), and the limit that binds.
+/// Position limits do not change with the bound and are not considered.
+fn headroom(chain: &Chain, traj: &JointTrajectory) -> (f64, Option<Violation>) {
+    let mut scale = f64::INFINITY;
+    let mut binding = None;
+    for i in 0..traj.len() {
+        for (j, joint) in chain.joints().iter().enumerate() {
+            let l = &joint.limits;
+            let (v, a) = (traj.qd_at(i)[j].abs(), traj.qdd_at(i)[j].abs());
+            for (kind, s, value, limit) in [
+                (LimitKind::Velocity, (l.velocity / v).powi(2), v, l.velocity),
+                (
+                    LimitKind::Acceleration,
+                    l.acceleration / a,
+                    a,
+                    l.acceleration,
+                ),
+            ] {
+                if s < scale {
+                    scale = s;
+                    binding = Some(Violation {
+                        t: traj.times[i],
+                        joint: j,
+                        name: joint.name.clone(),
+                        kind,
+                        value,
+                        limit,
+                    });
+                }
+            }
+        }
+    }
+    (scale, binding)
+}
 
 /// Plans one leg from `q0` (tip velocity `v0`) to `goal`.
 pub fn plan_leg(
@@ -129,59 +169,29 @@ pub fn plan_leg(
                 Ok(x) => x,
                 Err(why) => return Ok(LegOutcome::Unreachable(why)),
             };
-            let mut scale = f64::INFINITY;
-            let mut binding = None;
-            for i in 0..traj.len() {
-                for (j, joint) in chain.joints().iter().enumerate() {
-                    let l = &joint.limits;
-                    let (v, a) = (traj.qd_at(i)[j].abs(), traj.qdd_at(i)[j].abs());
-                    for (kind, s, value, limit) in [
-                        (
-                            crate::robot::LimitKind::Velocity,
-                            (l.velocity / v).powi(2),
-                            v,
-                            l.velocity,
-                        ),
-                        (
-                            crate::robot::LimitKind::Acceleration,
-                            l.acceleration / a,
-                            a,
-                            l.acceleration,
-                        ),
-                    ] {
-                        if s < scale {
-                            scale = s;
-                            binding = Some(Violation {
-                                t: traj.times[i],
-                                joint: j,
-                                name: joint.name.clone(),
-                                kind,
-                                value,
-                                limit,
-                            });
-                        }
-                    }
-                }
-            }
+            let (scale, mut binding) = headroom(chain, &traj);
             let mut r =
                 (reference * scale * (1.0 - tolerances::RBAR_BRACKET)).min(defaults.highest);
-            if !(r >= defaults.lowest) {
-                return Ok(LegOutcome::NoFeasibleRbar(format!(
-                    "the largest bound within the joint limits is {r:e} m/s^2, below {:e}",
-                    defaults.lowest
-                )));
-            }
-            for _ in 0..50 {
+            // The output-rate samples have their own peaks: rescale by them
+            // until every one holds (the time law scales exactly from rest).
+            for _ in 0..8 {
+                if !(r >= defaults.lowest) {
+                    return Ok(LegOutcome::NoFeasibleRbar(format!(
+                        "the largest bound within the joint limits is {r:e} m/s^2, below {:e}",
+                        defaults.lowest
+                    )));
+                }
                 match run(r, rate_hz)? {
                     Ok((plan, t)) => {
-                        let limits = t.check_limits(chain);
-                        if limits.ok() || r <= defaults.lowest {
-                            return Ok(finish(plan, r, t, binding.clone()));
+                        let (s, b) = headroom(chain, &t);
+                        if s >= 1.0 {
+                            binding = b.or(binding);
+                            return Ok(finish(plan, r, t, binding));
                         }
+                        r *= s * (1.0 - tolerances::RBAR_BRACKET);
                     }
                     Err(why) => return Ok(LegOutcome::Unreachable(why)),
                 }
-                r = (r * (1.0 - tolerances::RBAR_BRACKET)).max(defaults.lowest);
             }
             // The samples keep a violation as the bound falls: bisect instead.
             bisect()

@@ -24,11 +24,12 @@
 //! to find a path when one exists, nor that the path found is the fastest
 //! possible.
 
-use super::leg::{plan_leg, LegOutcome};
+use super::leg::{plan_leg, LegOutcome, Rbar};
 use super::{MoveRequest, PlannedPath, Planner, PlannerError};
 use crate::collision::{Other, PathReport};
+use crate::error::RobotError;
 use crate::rng::SplitMix64;
-use crate::robot::motion::Orientation;
+use crate::robot::motion::{follow, Orientation};
 use nalgebra::Vector3;
 use std::time::Instant;
 
@@ -211,6 +212,56 @@ pub(crate) fn search(
     Ok((best, report))
 }
 
+/// Samples per leg of the screening pass.
+const SCREEN_SAMPLES: f64 = 100.0;
+
+/// The screening pass: each leg from rest followed coarsely (its joint path
+/// does not depend on `rbar`) and checked against the scene. `false` when
+/// a leg cannot be followed or touches anything; a leg from a moving start
+/// under an automatic bound is not screened (its path depends on the bound
+/// still to be found).
+fn screen(
+    planner: &Planner,
+    request: &MoveRequest,
+    via: &[Vector3<f64>],
+) -> Result<bool, PlannerError> {
+    let chain = planner.chain();
+    let mut q = request.q0.clone();
+    let mut v = request.v0;
+    for (k, p) in via.iter().chain(std::iter::once(&request.goal)).enumerate() {
+        let r = match request.rbar {
+            Rbar::Fixed(r) => r,
+            Rbar::Auto if v == Vector3::zeros() => 1.0,
+            Rbar::Auto => return Ok(true),
+        };
+        let start = chain.fk(&q)?.translation.vector;
+        let plan = crate::solve(&(start - p), &v, r).map_err(RobotError::from)?;
+        let rate = SCREEN_SAMPLES / plan.t_final().max(1e-9);
+        let orientation = leg_orientation(request.orientation, k == via.len());
+        let traj = match follow(chain, &plan, p, &q, orientation, rate) {
+            Ok(t) => t,
+            Err(RobotError::TrackingLost { .. }) => return Ok(false),
+            Err(e) => return Err(e.into()),
+        };
+        if !planner.check(&traj, request.padding)?.is_clear() {
+            return Ok(false);
+        }
+        q = traj.q_at(traj.len() - 1).to_vec();
+        v = Vector3::zeros();
+    }
+    Ok(true)
+}
+
+/// The orientation law of a leg: the requested one on the last leg, held
+/// on the others (free stays free).
+fn leg_orientation(requested: Orientation, last: bool) -> Orientation {
+    match requested {
+        Orientation::Free => Orientation::Free,
+        o if last => o,
+        _ => Orientation::Hold,
+    }
+}
+
 /// Plans the legs through `via` to the goal; `Some` when the joined path
 /// is collision-free, within the limits and faster than `bound` (s).
 fn evaluate(
@@ -219,17 +270,15 @@ fn evaluate(
     via: &[Vector3<f64>],
     bound: f64,
 ) -> Result<Option<PlannedPath>, PlannerError> {
+    if !screen(planner, request, via)? {
+        return Ok(None);
+    }
     let mut q = request.q0.clone();
     let mut v = request.v0;
     let mut legs = Vec::with_capacity(via.len() + 1);
     let mut total = 0.0;
     for (k, p) in via.iter().chain(std::iter::once(&request.goal)).enumerate() {
-        let last = k == via.len();
-        let orientation = match request.orientation {
-            Orientation::Free => Orientation::Free,
-            o if last => o,
-            _ => Orientation::Hold,
-        };
+        let orientation = leg_orientation(request.orientation, k == via.len());
         let leg = match plan_leg(
             planner.chain(),
             &q,
@@ -244,10 +293,6 @@ fn evaluate(
         };
         total += leg.plan.t_final();
         if !leg.limits.ok() || total >= bound {
-            return Ok(None);
-        }
-        // Prune on the leg before joining: most candidates fail here.
-        if !planner.check(&leg.trajectory, request.padding)?.is_clear() {
             return Ok(None);
         }
         q = leg.trajectory.q_at(leg.trajectory.len() - 1).to_vec();
