@@ -136,7 +136,7 @@ pub enum Command {
         #[arg(long)]
         scene: Option<PathBuf>,
         /// With --scene: anything closer than this (m) is a contact.
-        #[arg(long, default_value_t = 0.0)]
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         padding: f64,
     },
     /// Plan a move from a plan file (robot, SRDF, scene, start, goal):

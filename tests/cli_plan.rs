@@ -1,0 +1,205 @@
+//! `tangent plan`, `tangent robot srdf` and `tangent move --scene`: the
+//! report, the CSV, exit codes 0 / 1 / 2 and one-line errors.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn tangent(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_tangent"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn root(rel: &str) -> String {
+    format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tangent-cli-plan-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn plan_finds_the_detour_and_writes_tip_and_joint_columns() {
+    let dir = scratch("detour");
+    let csv = dir.join("plan.csv");
+    let (code, out, err) = tangent(&[
+        "plan",
+        &root("examples/scenes/ur5e_plan.json"),
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let report: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(report["status"], "ok");
+    assert_eq!(report["collision_free"], true);
+    assert_eq!(report["method"], "via");
+    assert_eq!(report["first_contact"]["with"], "post");
+    assert!(!report["via"].as_array().unwrap().is_empty());
+    assert!(report["clearance"]["min"].as_f64().unwrap() > 0.01);
+    assert_eq!(report["limits"]["ok"], true);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        &header[..10],
+        &["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"]
+    );
+    assert_eq!(header[10], "q:shoulder_pan_joint");
+    assert_eq!(header.len(), 10 + 18);
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len() as u64, report["samples"].as_u64().unwrap());
+    let last = rows.last().unwrap();
+    for (i, g) in [0.414, -0.268, 0.413].iter().enumerate() {
+        assert!((last[1 + i] - g).abs() < 1e-9);
+    }
+    assert!((last[0] - report["T"].as_f64().unwrap()).abs() < 1e-12);
+}
+
+#[test]
+fn plan_without_search_exits_one_and_says_why() {
+    let dir = scratch("nosearch");
+    let plan = dir.join("plan.json");
+    let scene = root("examples/scenes/ur5e_table.json");
+    std::fs::write(
+        &plan,
+        format!(
+            r#"{{"robot": "{}", "scene": "{scene}", "start": {{"q": [0.3, -1.6, 1.8, -1.8, -1.57, 0.0]}},
+               "goal": {{"position": [0.414, -0.268, 0.413]}}, "search": {{"enabled": false}}}}"#,
+            root("robots/ur5e/ur5e.urdf")
+        ),
+    )
+    .unwrap();
+    let (code, out, _) = tangent(&["plan", plan.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    let report: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(report["status"], "collision");
+    assert_eq!(report["collision_free"], false);
+    assert_eq!(report["first_contact"]["with"], "post");
+    assert!(report["reason"].as_str().unwrap().contains("post"));
+}
+
+#[test]
+fn bad_plan_files_exit_two_with_one_line() {
+    let dir = scratch("bad");
+    let urdf = root("robots/ur5e/ur5e.urdf");
+    let cases = [
+        ("{", "invalid JSON"),
+        (
+            r#"{"start": {"q": [0]}, "goal": {"position": [0, 0, 0]}}"#,
+            "robot: missing",
+        ),
+        (
+            &format!(r#"{{"robot": "{urdf}", "goal": {{"position": [0, 0, 0]}}}}"#),
+            "start: missing",
+        ),
+        (
+            &format!(
+                r#"{{"robot": "{urdf}", "start": {{"q": [0, 0, 0, 0, 0, 0]}}, "goal": {{"position": [0, 0]}}}}"#
+            ),
+            "goal.position",
+        ),
+        (
+            &format!(
+                r#"{{"robot": "{urdf}", "start": {{"q": [0, 0, 0]}}, "goal": {{"position": [0.3, 0.3, 0.3]}}}}"#
+            ),
+            "q0 has 3 values",
+        ),
+        (
+            &format!(
+                r#"{{"robot": "{urdf}", "start": {{"q": [0, 0, 0, 0, 0, 0]}}, "goal": {{"position": [0.3, 0.3, 0.3]}}, "rbar": -2}}"#
+            ),
+            "rbar",
+        ),
+        (
+            &format!(
+                r#"{{"robot": "{urdf}", "start": {{"q": [0, 0, 0, 0, 0, 0]}}, "goal": {{"position": [0.3, 0.3, 0.3]}}, "scene": {{"obstacles": [{{"shape": "box"}}]}}}}"#
+            ),
+            "obstacles[0] (`obstacle[0]`).size",
+        ),
+        (
+            &format!(
+                r#"{{"robot": "{urdf}", "start": {{"q": [0, 0, 0, 0, 0, 0]}}, "goal": {{"position": [0.3, 0.3, 0.3]}}, "srdf": "none.srdf"}}"#
+            ),
+            "none.srdf",
+        ),
+        (
+            &format!(
+                r#"{{"robot": "{urdf}", "start": {{"q": [0, 0, 0, 0, 0, 0]}}, "goal": {{"position": [0.3, 0.3, 0.3]}}, "speed": 1}}"#
+            ),
+            "speed: unknown field",
+        ),
+        (
+            r#"{"robot": "nope.urdf", "start": {"q": [0]}, "goal": {"position": [0, 0, 0]}}"#,
+            "nope.urdf",
+        ),
+    ];
+    for (i, (text, expect)) in cases.iter().enumerate() {
+        let plan = dir.join(format!("plan{i}.json"));
+        std::fs::write(&plan, text).unwrap();
+        let (code, out, err) = tangent(&["plan", plan.to_str().unwrap()]);
+        assert_eq!(code, 2, "case {i}: {out} {err}");
+        assert!(err.contains(expect), "case {i}: `{err}` lacks `{expect}`");
+        assert_eq!(err.trim_end().lines().count(), 1, "case {i}: {err}");
+    }
+}
+
+#[test]
+fn robot_srdf_writes_moveits_rules_and_move_checks_a_scene() {
+    let (code, out, _) = tangent(&[
+        "robot",
+        "srdf",
+        &root("robots/ur5e/ur5e.urdf"),
+        "--samples",
+        "500",
+    ]);
+    assert_eq!(code, 0);
+    assert!(out.contains("N = 500") && out.contains(r#"reason="Adjacent""#));
+    let srdf = tangent::collision::Srdf::parse(&out, std::path::Path::new("<stdout>")).unwrap();
+    assert!(srdf.disabled.iter().any(|p| p.reason == "Never"));
+    let (code, _, err) = tangent(&[
+        "robot",
+        "srdf",
+        &root("robots/ur5e/ur5e.urdf"),
+        "--samples",
+        "0",
+    ]);
+    assert_eq!((code, err.lines().count()), (2, 1));
+    // The README's move passes the post; the scene check reports it.
+    let args = [
+        "move",
+        "--robot",
+        &root("robots/ur5e/ur5e.urdf"),
+        "--base",
+        "base_link",
+        "--q0",
+        "0.3,-1.6,1.8,-1.8,-1.57,0",
+        "--goal",
+        "0.414,-0.268,0.413",
+        "--scene",
+        &root("examples/scenes/ur5e_table.json"),
+    ];
+    let (code, out, _) = tangent(&args);
+    assert_eq!(code, 1);
+    let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(summary["collision"]["status"], "contact");
+    assert_eq!(summary["collision"]["first_contact"]["with"], "post");
+    let mut open = args.to_vec();
+    open[8] = "0.3,0.4,0.4";
+    let (code, out, err) = tangent(&open);
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(summary["collision"]["collision_free"], true);
+    let (code, _, err) = tangent(&[&args[..], &["--padding", "-1"]].concat());
+    assert_eq!(code, 2);
+    assert!(err.contains("--padding"), "{err}");
+}

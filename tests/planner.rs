@@ -1,0 +1,262 @@
+//! The end-to-end planner: each status on inputs built to produce it, the
+//! detour checked by an independent dense check, determinism, and rejected
+//! input.
+
+mod robots_common;
+
+use nalgebra::{Isometry3, Vector3};
+use robots_common::{robot, UR5E_Q0};
+use tangent::collision::{configuration_clearance, MeshMode, Obstacle, ObstacleShape, Scene, Srdf};
+use tangent::format::scene::read_scene;
+use tangent::planner::{Method, MoveRequest, PlanStatus, Planner, PlannerError, Rbar};
+use tangent::robot::Shape;
+
+fn ur5e_planner(scene: Scene) -> Planner {
+    let robot = robot("ur5e");
+    let chain = robot.chain("base_link", "tool0").unwrap();
+    let srdf = Srdf::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/robots/ur5e/ur5e.srdf"
+    ))
+    .unwrap();
+    Planner::new(robot, chain, Some(&srdf), scene, &Default::default()).unwrap()
+}
+
+fn table_scene() -> Scene {
+    read_scene(
+        std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/examples/scenes/ur5e_table.json"
+        )),
+        MeshMode::ConvexHull,
+    )
+    .unwrap()
+}
+
+/// The goal of the example scene's move, behind the post.
+const GOAL: [f64; 3] = [0.414, -0.268, 0.413];
+
+#[test]
+fn an_open_move_is_direct_and_ends_at_the_goal() {
+    let planner = ur5e_planner(Scene::empty());
+    let start = planner.chain().fk(&UR5E_Q0).unwrap().translation.vector;
+    let goal = start + Vector3::new(-0.25, 0.15, -0.1);
+    let result = planner
+        .plan(&MoveRequest::new(UR5E_Q0.to_vec(), goal))
+        .unwrap();
+    assert_eq!(
+        (result.status, result.method),
+        (PlanStatus::Ok, Method::Direct)
+    );
+    let path = result.path.unwrap();
+    let last = path.tip.last().unwrap();
+    assert!((last.position - goal).norm() < 1e-9);
+    assert!(last.velocity.norm() < 1e-9);
+    // The joints put the tip where the plan says, at every sample.
+    let q_end = path.trajectory.q_at(path.trajectory.len() - 1);
+    assert!((planner.chain().fk(q_end).unwrap().translation.vector - goal).norm() < 1e-9);
+    assert!(path.limits.ok() && path.collision.is_clear());
+    let binding = result.binding.expect("auto rbar names the binding limit");
+    assert!(binding.limit > 0.0);
+}
+
+#[test]
+fn a_move_through_the_post_is_planned_around_it_and_the_detour_is_clear() {
+    let planner = ur5e_planner(table_scene());
+    let goal = Vector3::from(GOAL);
+    let mut request = MoveRequest::new(UR5E_Q0.to_vec(), goal);
+    request.padding = 0.01;
+    let result = planner.plan(&request).unwrap();
+    assert_eq!(
+        (result.status, result.method),
+        (PlanStatus::Ok, Method::Via),
+        "{:?}",
+        result.reason
+    );
+    let direct = result
+        .direct_collision
+        .as_ref()
+        .unwrap()
+        .first_contact
+        .as_ref()
+        .unwrap();
+    assert_eq!(direct.with.name(), "post");
+    let path = result.path.as_ref().unwrap();
+    assert!(!path.via().is_empty());
+    assert!(path.limits.ok() && path.collision.is_clear());
+    let search = result.search.as_ref().unwrap();
+    assert!(search.stops_at_via && search.found_by.is_some());
+    // Independent: exact clearance at 20 instants per output sample of the
+    // joined path's Hermite interpolant, never below the padding.
+    let traj = &path.trajectory;
+    let chain = planner.chain();
+    let mut k = chain.kinematics();
+    let mut q = vec![0.0; 6];
+    let mut least = f64::INFINITY;
+    for i in 0..traj.len() - 1 {
+        let h = traj.times[i + 1] - traj.times[i];
+        for s in 0..20 {
+            let s = s as f64 / 20.0;
+            for (j, qj) in q.iter_mut().enumerate() {
+                let (q0, q1, m0, m1) = (
+                    traj.q_at(i)[j],
+                    traj.q_at(i + 1)[j],
+                    h * traj.qd_at(i)[j],
+                    h * traj.qd_at(i + 1)[j],
+                );
+                *qj = (2.0 * s.powi(3) - 3.0 * s * s + 1.0) * q0
+                    + (s.powi(3) - 2.0 * s * s + s) * m0
+                    + (-2.0 * s.powi(3) + 3.0 * s * s) * q1
+                    + (s.powi(3) - s * s) * m1;
+            }
+            chain.kinematics_into(&q, &mut k);
+            least = least.min(
+                configuration_clearance(planner.model(), planner.scene(), &k, true)
+                    .unwrap()
+                    .0,
+            );
+        }
+    }
+    let reported = path.collision.clearance.as_ref().unwrap();
+    println!("detour: T = {:.4} s via {:?}, dense clearance {least:.4} m, reported min {:.4} (bound {:.4})", path.t_final(), path.via(), reported.min, reported.lower_bound);
+    assert!(least > 0.01, "{least}");
+    assert!(least >= reported.lower_bound - 1e-12);
+    // The tip is at rest at every via point and ends at the goal.
+    for (leg, via) in path.legs.iter().zip(path.via()) {
+        assert!((leg.goal - via).norm() == 0.0);
+        assert!(leg.plan.state(leg.plan.t_final()).velocity.norm() < 1e-9);
+    }
+    assert!((path.tip.last().unwrap().position - goal).norm() < 1e-9);
+}
+
+#[test]
+fn the_search_is_deterministic_for_a_seed() {
+    let planner = ur5e_planner(table_scene());
+    let mut request = MoveRequest::new(UR5E_Q0.to_vec(), Vector3::from(GOAL));
+    request.search.max_candidates = 60;
+    request.search.budget_ms = 60_000.0;
+    let a = planner.plan(&request).unwrap();
+    let b = planner.plan(&request).unwrap();
+    let (pa, pb) = (a.path.unwrap(), b.path.unwrap());
+    assert_eq!(pa.via(), pb.via());
+    assert_eq!(pa.t_final(), pb.t_final());
+    assert_eq!(a.search.unwrap().candidates, 60);
+}
+
+#[test]
+fn without_a_search_the_direct_collision_is_the_answer() {
+    let planner = ur5e_planner(table_scene());
+    let mut request = MoveRequest::new(UR5E_Q0.to_vec(), Vector3::from(GOAL));
+    request.search.enabled = false;
+    let result = planner.plan(&request).unwrap();
+    assert_eq!(result.status, PlanStatus::Collision);
+    let contact = result.collision.unwrap().first_contact.unwrap();
+    assert_eq!(contact.with.name(), "post");
+    assert!(contact.depth > 0.0);
+    assert!(result.reason.unwrap().contains("post"));
+}
+
+#[test]
+fn a_goal_out_of_reach_is_unreachable_and_a_huge_fixed_rbar_breaks_the_limits() {
+    let planner = ur5e_planner(Scene::empty());
+    let mut far = MoveRequest::new(UR5E_Q0.to_vec(), Vector3::new(2.0, 0.0, 0.4));
+    far.search.max_candidates = 5;
+    let result = planner.plan(&far).unwrap();
+    assert_eq!(
+        result.status,
+        PlanStatus::Unreachable,
+        "{:?}",
+        result.reason
+    );
+    let start = planner.chain().fk(&UR5E_Q0).unwrap().translation.vector;
+    let mut fast = MoveRequest::new(UR5E_Q0.to_vec(), start + Vector3::new(-0.25, 0.15, -0.1));
+    fast.rbar = Rbar::Fixed(500.0);
+    let result = planner.plan(&fast).unwrap();
+    assert_eq!(result.status, PlanStatus::Limits);
+    assert!(result.limits.unwrap().first_violation.is_some());
+}
+
+#[test]
+fn a_start_inside_an_obstacle_is_a_contact_at_time_zero() {
+    let start = ur5e_planner(Scene::empty())
+        .chain()
+        .fk(&UR5E_Q0)
+        .unwrap()
+        .translation
+        .vector;
+    let block = Obstacle {
+        name: "block".into(),
+        shape: ObstacleShape::Solid(Shape::Sphere { radius: 0.05 }),
+        pose: Isometry3::translation(start.x, start.y, start.z + 0.02),
+    };
+    let planner = ur5e_planner(Scene::new(vec![block], MeshMode::ConvexHull).unwrap());
+    let mut request = MoveRequest::new(UR5E_Q0.to_vec(), start + Vector3::new(0.0, 0.2, 0.0));
+    request.search.max_candidates = 10;
+    let result = planner.plan(&request).unwrap();
+    assert_eq!(result.status, PlanStatus::Collision);
+    assert_eq!(
+        result.direct_collision.unwrap().first_contact.unwrap().t,
+        0.0
+    );
+}
+
+#[test]
+fn bad_requests_are_rejected_with_the_field() {
+    let planner = ur5e_planner(Scene::empty());
+    let base = MoveRequest::new(UR5E_Q0.to_vec(), Vector3::new(0.3, 0.3, 0.3));
+    let cases: Vec<(MoveRequest, &str)> = vec![
+        (
+            MoveRequest {
+                goal: Vector3::new(f64::NAN, 0.0, 0.0),
+                ..base.clone()
+            },
+            "goal",
+        ),
+        (
+            MoveRequest {
+                q0: vec![0.0; 5],
+                ..base.clone()
+            },
+            "q0",
+        ),
+        (
+            MoveRequest {
+                q0: vec![0.0, 0.0, f64::INFINITY, 0.0, 0.0, 0.0],
+                ..base.clone()
+            },
+            "q0",
+        ),
+        (
+            MoveRequest {
+                padding: -0.1,
+                ..base.clone()
+            },
+            "padding",
+        ),
+        (
+            MoveRequest {
+                rate_hz: 0.0,
+                ..base.clone()
+            },
+            "rate_hz",
+        ),
+        (
+            MoveRequest {
+                rbar: Rbar::Fixed(-1.0),
+                ..base.clone()
+            },
+            "rbar",
+        ),
+        (
+            MoveRequest {
+                v0: Vector3::new(0.0, f64::NAN, 0.0),
+                ..base.clone()
+            },
+            "v0",
+        ),
+    ];
+    for (request, field) in cases {
+        let e: PlannerError = planner.plan(&request).unwrap_err();
+        assert!(e.to_string().contains(field), "{e}");
+    }
+}
