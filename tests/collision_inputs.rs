@@ -121,14 +121,17 @@ fn a_path_that_folds_the_arm_reports_the_self_contact_and_an_srdf_can_disable_it
     let chain = robot.chain("base", "tip").unwrap();
     let mut model = CollisionModel::new(&robot, &chain, &ModelOptions::default()).unwrap();
     let traj = straight(&chain, &[0.0, 0.0, 0.0], &[0.0, 3.0, 3.0], 1.0, 3);
-    let report = check_path(
-        &model,
-        &Scene::empty(),
-        &chain,
-        &traj,
-        &PathCheckOptions::default(),
-    )
-    .unwrap();
+    let check = |model: &CollisionModel| {
+        check_path(
+            model,
+            &Scene::empty(),
+            &chain,
+            &traj,
+            &PathCheckOptions::default(),
+        )
+        .unwrap()
+    };
+    let report = check(&model);
     let c = report.first_contact.expect("the arm folds onto itself");
     assert_eq!(
         (c.link.as_str(), c.with.clone()),
@@ -159,14 +162,7 @@ fn a_path_that_folds_the_arm_reports_the_self_contact_and_an_srdf_can_disable_it
     .unwrap();
     model.disable_pairs(&srdf.pairs()).unwrap();
     assert!(model.pairs().is_empty());
-    let report = check_path(
-        &model,
-        &Scene::empty(),
-        &chain,
-        &traj,
-        &PathCheckOptions::default(),
-    )
-    .unwrap();
+    let report = check(&model);
     assert!(report.is_clear());
 }
 
@@ -458,4 +454,88 @@ fn two_boxes_are_measured_right_where_parrys_cuboid_shortcut_is_wrong() {
         d <= sampled + 1e-12 && sampled - d < 1e-3,
         "{d} vs {sampled}"
     );
+}
+
+#[test]
+fn obj_and_collada_meshes_load_with_their_scale() {
+    let dir = scratch("formats");
+    // A unit cube, corners at 0 and 1, as OBJ and as COLLADA.
+    let corners: Vec<[f64; 3]> = (0..8)
+        .map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
+        .collect();
+    let faces = [
+        [0, 1, 3],
+        [0, 3, 2],
+        [4, 6, 7],
+        [4, 7, 5],
+        [0, 4, 5],
+        [0, 5, 1],
+        [2, 3, 7],
+        [2, 7, 6],
+        [0, 2, 6],
+        [0, 6, 4],
+        [1, 5, 7],
+        [1, 7, 3],
+    ];
+    let mut obj = String::new();
+    for c in &corners {
+        obj += &format!("v {} {} {}\n", c[0], c[1], c[2]);
+    }
+    for f in &faces {
+        obj += &format!("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    }
+    std::fs::write(dir.join("cube.obj"), obj).unwrap();
+    let positions: Vec<String> = corners
+        .iter()
+        .map(|c| format!("{} {} {}", c[0], c[1], c[2]))
+        .collect();
+    let indices: Vec<String> = faces
+        .iter()
+        .map(|f| format!("{} {} {}", f[0], f[1], f[2]))
+        .collect();
+    let dae = format!(
+        r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries><geometry id="cube" name="cube"><mesh>
+    <source id="cube-pos"><float_array id="cube-pos-array" count="24">{}</float_array>
+      <technique_common><accessor source="#cube-pos-array" count="8" stride="3">
+        <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+      </accessor></technique_common></source>
+    <vertices id="cube-vtx"><input semantic="POSITION" source="#cube-pos"/></vertices>
+    <triangles count="12"><input semantic="VERTEX" source="#cube-vtx" offset="0"/><p>{}</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#cube"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>"##,
+        positions.join(" "),
+        indices.join(" ")
+    );
+    std::fs::write(dir.join("cube.dae"), dae).unwrap();
+    for file in ["cube.obj", "cube.dae"] {
+        for mode in ["convex_hull", "trimesh"] {
+            let path = dir.join(format!("{file}-{mode}.json"));
+            std::fs::write(&path, format!(r#"{{"obstacles": [{{"name": "cube", "shape": "mesh", "path": "{file}", "scale": [2, 3, 4]}}]}}"#)).unwrap();
+            let scene = read_scene(
+                &path,
+                if mode == "trimesh" {
+                    MeshMode::TriMesh
+                } else {
+                    MeshMode::ConvexHull
+                },
+            )
+            .unwrap();
+            // A small ball 0.5 m beyond each scaled face.
+            let probe = parry3d_f64::shape::SharedShape::ball(0.01);
+            for (at, expected) in [
+                ([1.0, 1.5, 4.5], 0.49),
+                ([2.5, 1.5, 2.0], 0.49),
+                ([1.0, -0.5, 2.0], 0.49),
+            ] {
+                let pose =
+                    tangent::collision::adapter::pose(&Isometry3::translation(at[0], at[1], at[2]));
+                let d = scene.distance_to(0, &pose, &probe);
+                assert!((d - expected).abs() < 1e-6, "{file} {mode}: {d} at {at:?}");
+            }
+        }
+    }
 }

@@ -272,6 +272,22 @@ pub(crate) fn open_input(
     Ok((name, reader))
 }
 
+/// Writes a CSV file through `write`, buffered.
+pub(crate) fn write_file(
+    path: &std::path::Path,
+    write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<(), CliError> {
+    use std::io::Write as _;
+    let file = std::fs::File::create(path).map_err(|source| CliError::Read {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let mut w = std::io::BufWriter::new(file);
+    write(&mut w)?;
+    w.flush()?;
+    Ok(())
+}
+
 /// Runs a parsed command; returns the exit status.
 pub fn run(cli: Cli) -> Result<u8, CliError> {
     match cli.command {

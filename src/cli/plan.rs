@@ -7,7 +7,7 @@ use crate::collision::{Clearance, Contact, PathReport};
 use crate::format::plan::PlanFile;
 use crate::planner::{PlanResult, PlanStatus};
 use serde_json::{json, Value};
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
@@ -91,13 +91,7 @@ pub(super) fn run(file: &Path, out: Option<&Path>) -> Result<u8, CliError> {
     let result = planner.plan_with_progress(&plan.request, &mut progress)?;
     let written = match (out, result.path.as_ref()) {
         (Some(path), Some(p)) => {
-            let file = std::fs::File::create(path).map_err(|source| CliError::Read {
-                path: path.display().to_string(),
-                source,
-            })?;
-            let mut w = BufWriter::new(file);
-            p.write_csv(&mut w)?;
-            w.flush()?;
+            super::write_file(path, |w| p.write_csv(w))?;
             Some(path)
         }
         _ => None,

@@ -362,13 +362,7 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
         None => None,
     };
     if let Some(path) = a.out {
-        let file = std::fs::File::create(path).map_err(|source| CliError::Read {
-            path: path.display().to_string(),
-            source,
-        })?;
-        let mut w = BufWriter::new(file);
-        traj.write_csv(&mut w)?;
-        w.flush()?;
+        super::write_file(path, |w| traj.write_csv(w))?;
     }
     let last = traj.len() - 1;
     let summary = json!({

@@ -20,7 +20,7 @@
 //! `package://` mesh paths) and `mesh_mode` (`"convex_hull"` or
 //! `"trimesh"`). Unknown fields are errors.
 
-use super::scene::{obstacles_from_value, unit_quaternion};
+use super::scene::{finite_numbers, obstacles_from_value, unit_quaternion};
 use super::FileError;
 use crate::collision::{MeshMode, ModelOptions, Scene, Srdf};
 use crate::planner::{MoveRequest, Planner, Rbar, SearchOptions};
@@ -347,13 +347,7 @@ impl<'a> Fields<'a> {
                 return Err(self.bad(field, format!("expected {n} numbers, got {}", arr.len())));
             }
         }
-        arr.iter()
-            .enumerate()
-            .map(|(i, x)| match x.as_f64() {
-                Some(v) if v.is_finite() => Ok(v),
-                _ => Err(self.bad(field, format!("element {i} is not a finite number: {x}"))),
-            })
-            .collect()
+        finite_numbers(arr).map_err(|m| self.bad(field, m))
     }
 
     fn vec3(&self, field: &str) -> Result<Vector3<f64>, FileError> {

@@ -257,13 +257,7 @@ impl Entry<'_> {
             .as_array()
             .filter(|a| a.len() == n)
             .ok_or_else(|| self.bad(field, format!("expected an array of {n} numbers")))?;
-        arr.iter()
-            .enumerate()
-            .map(|(i, x)| match x.as_f64() {
-                Some(v) if v.is_finite() => Ok(v),
-                _ => Err(self.bad(field, format!("element {i} is not a finite number: {x}"))),
-            })
-            .collect()
+        finite_numbers(arr).map_err(|m| self.bad(field, m))
     }
 
     fn vec3(&self, field: &'static str) -> Result<Vector3<f64>, FileError> {
@@ -283,6 +277,17 @@ impl Entry<'_> {
         let v = self.numbers(field, 4)?;
         unit_quaternion(&v).map_err(|m| self.bad(field, m))
     }
+}
+
+/// The elements of a JSON array as finite numbers, or which one is not.
+pub(super) fn finite_numbers(arr: &[Value]) -> Result<Vec<f64>, String> {
+    arr.iter()
+        .enumerate()
+        .map(|(i, x)| match x.as_f64() {
+            Some(v) if v.is_finite() => Ok(v),
+            _ => Err(format!("element {i} is not a finite number: {x}")),
+        })
+        .collect()
 }
 
 /// A unit quaternion from `[x, y, z, w]` whose norm is 1 within
