@@ -132,7 +132,7 @@ pub enum RobotError {
         link: String,
     },
     /// More than one link has no parent, so the model is not one tree.
-    #[error("the model has {} root links ({}): it must be one tree", roots.len(), roots.join(", "))]
+    #[error("the model has {} root links ({}): it must be one tree", roots.len(), short_list(roots))]
     MultipleRoots {
         /// The links without a parent.
         roots: Vec<String>,
@@ -186,7 +186,10 @@ pub enum RobotError {
         tip: String,
     },
     /// The model has no single deepest leaf to use as the default tip.
-    #[error("no default tip link: the leaves {} are equally deep; name one with --tip", leaves.join(", "))]
+    #[error(
+        "no default tip link: the leaves {} are equally deep; name one with --tip",
+        short_list(leaves)
+    )]
     AmbiguousTip {
         /// The candidate leaves.
         leaves: Vec<String>,
@@ -232,6 +235,26 @@ pub enum RobotError {
     /// The Cartesian solve failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
+    /// The URDF's XML is nested deeper than the loader reads.
+    #[error("{path}: XML nested more than {limit} elements deep")]
+    TooDeep {
+        /// The file (`<string>` when parsed from memory).
+        path: std::path::PathBuf,
+        /// The deepest nesting read.
+        limit: usize,
+    },
+    /// An input or output would need more memory than the library allows.
+    #[error("{what} would take {bytes} bytes, above the limit of {limit}; {advice}")]
+    TooLarge {
+        /// What would be built.
+        what: &'static str,
+        /// Its estimated size.
+        bytes: u64,
+        /// The limit.
+        limit: u64,
+        /// What to change.
+        advice: &'static str,
+    },
     /// No acceleration bound makes the move respect the joint limits.
     #[error("no rbar in [{lowest:e}, ...] keeps the move within the joint limits: {violation}")]
     NoFeasibleRbar {
@@ -265,6 +288,23 @@ impl RobotError {
             RobotError::TrackingLost { .. } => "tracking_lost",
             RobotError::Solve(e) => e.kind(),
             RobotError::NoFeasibleRbar { .. } => "no_feasible_rbar",
+            RobotError::TooDeep { .. } => "too_deep",
+            RobotError::TooLarge { .. } => "too_large",
         }
+    }
+}
+
+/// At most eight names, then how many more: keeps a message on one
+/// readable line for models with thousands of links.
+fn short_list(names: &[String]) -> String {
+    const SHOWN: usize = 8;
+    if names.len() <= SHOWN {
+        names.join(", ")
+    } else {
+        format!(
+            "{}, ... and {} more",
+            names[..SHOWN].join(", "),
+            names.len() - SHOWN
+        )
     }
 }

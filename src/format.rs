@@ -2,8 +2,11 @@
 //! use): one problem a line in, one result or error record a line out.
 //!
 //! In: `{"w0":[..],"z0":[..],"rbar":r}` with n = 1..3 and an optional `"id"`
-//! (any JSON value, echoed back). Out: `{"id":..,"T":..,"r0":[..],"case":..,
-//! "c":[c1,c2,c3,c4],"iterations":..}` or `{"id":..,"error":{"kind":..,"message":..}}`.
+//! (any JSON value, echoed back as the very text it was given). Out:
+//! `{"id":..,"line":N,"T":..,"r0":[..],"case":..,"c":[c1,c2,c3,c4],
+//! "iterations":..}` or
+//! `{"id":..,"line":N,"error":{"kind":..,"message":..}}`, where `line` is the
+//! input line's number (1-based, blank lines counted).
 
 pub mod plan;
 pub mod scene;
@@ -11,13 +14,19 @@ pub mod scene;
 use crate::dynamic::AnySolution;
 use crate::solver::Case;
 use serde::Serialize;
+use serde_json::value::RawValue;
 use serde_json::Value;
+use std::borrow::Cow;
+
+/// A caller's `"id"`: its JSON text exactly as given (any JSON type; big
+/// integers and out-of-range numbers are not rounded).
+pub type Id = Box<RawValue>;
 
 /// One parsed problem line.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ProblemRecord {
     /// The caller's identifier, echoed back.
-    pub id: Option<Value>,
+    pub id: Option<Id>,
     /// Position relative to the goal.
     pub w0: Vec<f64>,
     /// Velocity.
@@ -26,11 +35,11 @@ pub struct ProblemRecord {
     pub rbar: f64,
 }
 
-/// Why a line could not be read as a problem.
+/// Why a line could not be read as a record.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum RecordError {
-    /// Not valid JSON (or a number outside f64).
+    /// Not valid JSON.
     #[error("invalid JSON: {0}")]
     InvalidJson(String),
     /// Valid JSON but not an object.
@@ -39,7 +48,7 @@ pub enum RecordError {
     /// A required field is absent.
     #[error("missing field \"{0}\"")]
     MissingField(&'static str),
-    /// A field has the wrong type.
+    /// A field has the wrong type, or a number outside f64.
     #[error("field \"{field}\": {message}")]
     InvalidField {
         /// The field's name.
@@ -61,11 +70,112 @@ impl RecordError {
     }
 }
 
-fn number_array(
-    obj: &serde_json::Map<String, Value>,
-    field: &'static str,
-) -> Result<Vec<f64>, RecordError> {
-    let v = obj.get(field).ok_or(RecordError::MissingField(field))?;
+/// A line's top-level fields, each as its raw JSON text, in order (the last
+/// one wins when a key repeats). Keys are borrowed from the line unless
+/// they hold escapes; lookups are linear (records have a handful of keys).
+struct Fields<'a> {
+    pairs: Vec<(Cow<'a, str>, &'a RawValue)>,
+}
+
+impl<'a> Fields<'a> {
+    fn get(&self, key: &str) -> Option<&&'a RawValue> {
+        self.pairs
+            .iter()
+            .rev()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v)
+    }
+
+    fn contains_key(&self, key: &str) -> bool {
+        self.get(key).is_some()
+    }
+}
+
+/// A key borrowed from the input when it can be.
+struct Key<'a>(Cow<'a, str>);
+
+impl<'de> serde::Deserialize<'de> for Key<'de> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Key<'de>;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a string key")
+            }
+            fn visit_borrowed_str<E>(self, v: &'de str) -> Result<Key<'de>, E> {
+                Ok(Key(Cow::Borrowed(v)))
+            }
+            fn visit_str<E>(self, v: &str) -> Result<Key<'de>, E> {
+                Ok(Key(Cow::Owned(v.to_string())))
+            }
+        }
+        d.deserialize_str(V)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Fields<'de> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Fields<'de>;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a JSON object")
+            }
+            fn visit_map<M: serde::de::MapAccess<'de>>(
+                self,
+                mut map: M,
+            ) -> Result<Fields<'de>, M::Error> {
+                let mut pairs = Vec::with_capacity(4);
+                while let Some((Key(k), v)) = map.next_entry::<Key<'de>, &'de RawValue>()? {
+                    pairs.push((k, v));
+                }
+                Ok(Fields { pairs })
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+/// Parses a line as a JSON object and returns its fields and its `id`.
+fn object(line: &str) -> Result<(Fields<'_>, Option<Id>), RecordError> {
+    match serde_json::from_str::<Fields<'_>>(line) {
+        Ok(fields) => {
+            let id = fields.get("id").map(|v| (*v).to_owned());
+            Ok((fields, id))
+        }
+        Err(e) => match serde_json::from_str::<serde::de::IgnoredAny>(line) {
+            // Valid JSON, just not an object.
+            Ok(_) => Err(RecordError::NotAnObject),
+            Err(_) => Err(RecordError::InvalidJson(e.to_string())),
+        },
+    }
+}
+
+/// The value of field `field`, parsed (numbers outside f64 are an error).
+fn value(fields: &Fields<'_>, field: &'static str) -> Result<Option<Value>, RecordError> {
+    match fields.get(field) {
+        None => Ok(None),
+        Some(raw) => {
+            serde_json::from_str(raw.get())
+                .map(Some)
+                .map_err(|e| RecordError::InvalidField {
+                    field,
+                    message: e.to_string(),
+                })
+        }
+    }
+}
+
+fn number_array(fields: &Fields<'_>, field: &'static str) -> Result<Vec<f64>, RecordError> {
+    // The common case straight into numbers; the detailed path only to word
+    // an error.
+    if let Some(Ok(v)) = fields
+        .get(field)
+        .map(|raw| serde_json::from_str::<Vec<f64>>(raw.get()))
+    {
+        return Ok(v);
+    }
+    let v = value(fields, field)?.ok_or(RecordError::MissingField(field))?;
     let arr = v.as_array().ok_or_else(|| RecordError::InvalidField {
         field,
         message: "expected an array of numbers".into(),
@@ -81,19 +191,27 @@ fn number_array(
         .collect()
 }
 
+/// Reads an optional array of numbers; `Ok(None)` when the field is absent.
+fn optional_array(
+    fields: &Fields<'_>,
+    field: &'static str,
+) -> Result<Option<Vec<f64>>, RecordError> {
+    if fields.contains_key(field) {
+        number_array(fields, field).map(Some)
+    } else {
+        Ok(None)
+    }
+}
+
 /// Parses one problem line; on failure also returns the `id` if one could be read.
-pub fn parse_problem(line: &str) -> Result<ProblemRecord, (Option<Value>, RecordError)> {
-    let value: Value =
-        serde_json::from_str(line).map_err(|e| (None, RecordError::InvalidJson(e.to_string())))?;
-    let obj = value.as_object().ok_or((None, RecordError::NotAnObject))?;
-    let id = obj.get("id").cloned();
+pub fn parse_problem(line: &str) -> Result<ProblemRecord, (Option<Id>, RecordError)> {
+    let (fields, id) = object(line).map_err(|e| (None, e))?;
     let fail = |e| (id.clone(), e);
-    let w0 = number_array(obj, "w0").map_err(fail)?;
-    let z0 = number_array(obj, "z0").map_err(fail)?;
-    let rbar = obj
-        .get("rbar")
-        .ok_or(RecordError::MissingField("rbar"))
+    let w0 = number_array(&fields, "w0").map_err(fail)?;
+    let z0 = number_array(&fields, "z0").map_err(fail)?;
+    let rbar = value(&fields, "rbar")
         .and_then(|v| {
+            let v = v.ok_or(RecordError::MissingField("rbar"))?;
             v.as_f64().ok_or_else(|| RecordError::InvalidField {
                 field: "rbar",
                 message: format!("not a number: {v}"),
@@ -108,7 +226,9 @@ pub fn parse_problem(line: &str) -> Result<ProblemRecord, (Option<Value>, Record
 pub struct SolutionRecord {
     /// The caller's identifier.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub id: Option<Value>,
+    pub id: Option<Id>,
+    /// The input line's number.
+    pub line: usize,
     /// Minimum time (s).
     #[serde(rename = "T")]
     pub t: f64,
@@ -125,7 +245,7 @@ pub struct SolutionRecord {
 
 impl SolutionRecord {
     /// The record of a solution.
-    pub fn new(id: Option<Value>, s: &AnySolution) -> Self {
+    pub fn new(id: Option<Id>, line: usize, s: &AnySolution) -> Self {
         let (case, iterations) = match s.case() {
             Case::Rest => ("rest", None),
             Case::BangBang(_) => ("bang_bang", None),
@@ -133,12 +253,33 @@ impl SolutionRecord {
         };
         SolutionRecord {
             id,
+            line,
             t: s.t_final(),
             r0: s.acceleration(0.0),
             case,
             c: s.paper_constants(),
             iterations,
         }
+    }
+}
+
+/// A record whose numbers can be checked: a record with a non-finite number
+/// is never written as a result.
+pub trait Finite {
+    /// The name of the first non-finite number, if any.
+    fn non_finite(&self) -> Option<&'static str>;
+}
+
+fn first_bad(fields: &[(&'static str, &[f64])]) -> Option<&'static str> {
+    fields
+        .iter()
+        .find(|(_, v)| v.iter().any(|x| !x.is_finite()))
+        .map(|(name, _)| *name)
+}
+
+impl Finite for SolutionRecord {
+    fn non_finite(&self) -> Option<&'static str> {
+        first_bad(&[("T", &[self.t]), ("r0", &self.r0), ("c", &self.c)])
     }
 }
 
@@ -151,12 +292,14 @@ pub struct ErrorBody {
     pub message: String,
 }
 
-/// A line that could not be solved.
+/// A line that could not be answered.
 #[derive(Debug, Clone, Serialize)]
 pub struct ErrorRecord {
     /// The caller's identifier, if it could be read.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub id: Option<Value>,
+    pub id: Option<Id>,
+    /// The input line's number.
+    pub line: usize,
     /// What went wrong.
     pub error: ErrorBody,
 }
@@ -174,54 +317,40 @@ pub struct SampleRecord {
     pub acceleration: Vec<f64>,
 }
 
-/// Reads an optional array of numbers; `Ok(None)` when the field is absent.
-fn optional_array(
-    obj: &serde_json::Map<String, Value>,
-    field: &'static str,
-) -> Result<Option<Vec<f64>>, RecordError> {
-    if obj.contains_key(field) {
-        number_array(obj, field).map(Some)
-    } else {
-        Ok(None)
-    }
-}
-
-/// Parses a line as a JSON object and returns it with its `id`.
-fn object(line: &str) -> Result<(serde_json::Map<String, Value>, Option<Value>), RecordError> {
-    let value: Value =
-        serde_json::from_str(line).map_err(|e| RecordError::InvalidJson(e.to_string()))?;
-    match value {
-        Value::Object(obj) => {
-            let id = obj.get("id").cloned();
-            Ok((obj, id))
-        }
-        _ => Err(RecordError::NotAnObject),
+impl Finite for SampleRecord {
+    fn non_finite(&self) -> Option<&'static str> {
+        first_bad(&[
+            ("t", &[self.t]),
+            ("position", &self.position),
+            ("velocity", &self.velocity),
+            ("acceleration", &self.acceleration),
+        ])
     }
 }
 
 /// A `tangent fk` input line: `{"q":[..]}` with an optional `"id"`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct FkRecord {
     /// The caller's identifier, echoed back.
-    pub id: Option<Value>,
+    pub id: Option<Id>,
     /// Joint positions.
     pub q: Vec<f64>,
 }
 
 /// Parses a `tangent fk` line.
-pub fn parse_fk(line: &str) -> Result<FkRecord, (Option<Value>, RecordError)> {
-    let (obj, id) = object(line).map_err(|e| (None, e))?;
-    let q = number_array(&obj, "q").map_err(|e| (id.clone(), e))?;
+pub fn parse_fk(line: &str) -> Result<FkRecord, (Option<Id>, RecordError)> {
+    let (fields, id) = object(line).map_err(|e| (None, e))?;
+    let q = number_array(&fields, "q").map_err(|e| (id.clone(), e))?;
     Ok(FkRecord { id, q })
 }
 
 /// A `tangent ik` input line: `{"position":[x,y,z]}` with optional
 /// `"orientation":[qx,qy,qz,qw]` (held if given, free if not), `"seed":[..]`
 /// and `"id"`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct IkRecord {
     /// The caller's identifier, echoed back.
-    pub id: Option<Value>,
+    pub id: Option<Id>,
     /// Target position.
     pub position: Vec<f64>,
     /// Target orientation as a quaternion (x, y, z, w), if any.
@@ -231,12 +360,12 @@ pub struct IkRecord {
 }
 
 /// Parses a `tangent ik` line.
-pub fn parse_ik(line: &str) -> Result<IkRecord, (Option<Value>, RecordError)> {
-    let (obj, id) = object(line).map_err(|e| (None, e))?;
+pub fn parse_ik(line: &str) -> Result<IkRecord, (Option<Id>, RecordError)> {
+    let (fields, id) = object(line).map_err(|e| (None, e))?;
     let fail = |e| (id.clone(), e);
-    let position = number_array(&obj, "position").map_err(fail)?;
-    let orientation = optional_array(&obj, "orientation").map_err(fail)?;
-    let seed = optional_array(&obj, "seed").map_err(fail)?;
+    let position = number_array(&fields, "position").map_err(fail)?;
+    let orientation = optional_array(&fields, "orientation").map_err(fail)?;
+    let seed = optional_array(&fields, "seed").map_err(fail)?;
     Ok(IkRecord {
         id,
         position,
@@ -250,11 +379,22 @@ pub fn parse_ik(line: &str) -> Result<IkRecord, (Option<Value>, RecordError)> {
 pub struct PoseRecord {
     /// The caller's identifier.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub id: Option<Value>,
+    pub id: Option<Id>,
+    /// The input line's number.
+    pub line: usize,
     /// Tip position (m, base frame).
     pub position: [f64; 3],
     /// Tip orientation as a unit quaternion (x, y, z, w).
     pub orientation: [f64; 4],
+}
+
+impl Finite for PoseRecord {
+    fn non_finite(&self) -> Option<&'static str> {
+        first_bad(&[
+            ("position", &self.position),
+            ("orientation", &self.orientation),
+        ])
+    }
 }
 
 /// A joint-solution output line of `tangent ik`.
@@ -262,7 +402,9 @@ pub struct PoseRecord {
 pub struct JointsRecord {
     /// The caller's identifier.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub id: Option<Value>,
+    pub id: Option<Id>,
+    /// The input line's number.
+    pub line: usize,
     /// Joint positions.
     pub q: Vec<f64>,
     /// `"converged"` or `"not_converged"`.
@@ -275,19 +417,48 @@ pub struct JointsRecord {
     pub iterations: usize,
 }
 
-/// A record as one JSON line; if it cannot be serialized (it always can:
-/// no record has maps with non-string keys), an `internal` error record.
-pub fn record_line<T: Serialize>(record: &T) -> String {
-    serde_json::to_string(record).unwrap_or_else(|e| error_line(None, "internal", e.to_string()))
+impl Finite for JointsRecord {
+    fn non_finite(&self) -> Option<&'static str> {
+        first_bad(&[
+            ("q", &self.q),
+            ("position_error", &[self.position_error]),
+            ("orientation_error", &[self.orientation_error]),
+        ])
+    }
+}
+
+/// A result record as one JSON line, or a `non_finite_result` error record
+/// when one of its numbers is NaN or infinite (JSON has no such numbers,
+/// and a `null` in a result would be silent). `Err` carries the error line.
+pub fn result_line<T: Serialize + Finite>(
+    record: &T,
+    id: Option<Id>,
+    line: usize,
+) -> Result<String, String> {
+    if let Some(field) = record.non_finite() {
+        return Err(error_line(
+            id,
+            line,
+            "non_finite_result",
+            format!("the result's \"{field}\" is not finite in f64 (the input is too large or too small to solve)"),
+        ));
+    }
+    serde_json::to_string(record).map_err(|e| error_line(id, line, "internal", e.to_string()))
 }
 
 /// The one-line error record for any error with a kind.
-pub fn error_line(id: Option<Value>, kind: &'static str, message: String) -> String {
+pub fn error_line(id: Option<Id>, line: usize, kind: &'static str, message: String) -> String {
     serde_json::to_string(&ErrorRecord {
         id,
+        line,
         error: ErrorBody { kind, message },
     })
-    .unwrap_or_else(|e| format!("{{\"error\":{{\"kind\":\"internal\",\"message\":\"{e}\"}}}}"))
+    .unwrap_or_else(|e| {
+        format!(
+            "{{\"line\":{line},\"error\":{{\"kind\":\"internal\",\"message\":{:?}}}}}",
+            e.to_string()
+        )
+    })
 }
 
 /// Why a JSON file (scene, plan) could not be used.

@@ -1,7 +1,8 @@
 //! Corrupted URDF text never panics the loader: every result is a model or
 //! a typed error. Mutations of the bundled models: deleted, duplicated and
 //! replaced spans, and numbers replaced by NaN, infinities, negatives or
-//! garbage.
+//! garbage; nesting far past the parser's depth; files past the size
+//! limit.
 
 use proptest::prelude::*;
 use std::path::Path;
@@ -94,4 +95,47 @@ fn number_spans(text: &str) -> Vec<(usize, usize)> {
         i += 1;
     }
     out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// A bundled model wrapped in `depth` nested elements at a random
+    /// place: a model or a typed error (`too_deep` past the limit), never a
+    /// stack overflow.
+    #[test]
+    fn deep_nesting_is_refused_not_overflowed(robot in 0..NAMES.len(), depth in 1usize..40_000, at in 0usize..1_000_000) {
+        let text = bundled(NAMES[robot]);
+        let cut = floor_char(&text, text.find("<link").unwrap() + at % 200);
+        let cut = text[..cut].rfind('>').map_or(cut, |p| p + 1);
+        let mutated = format!("{}{}{}{}", &text[..cut], "<x>".repeat(depth), "</x>".repeat(depth), &text[cut..]);
+        let result = Robot::from_urdf_str(&mutated, Path::new("."), &LoadOptions { check_meshes: false, ..LoadOptions::default() });
+        if depth + 2 > tangent::robot::load::MAX_XML_DEPTH {
+            let e = result.expect_err("deeper than the limit");
+            prop_assert_eq!(e.kind(), "too_deep");
+        } else {
+            load(&mutated, NAMES[robot]);
+        }
+    }
+}
+
+#[test]
+fn a_urdf_over_the_size_limit_is_refused_before_it_is_parsed() {
+    let path = std::env::temp_dir().join(format!("tangent-fuzz-{}-big.urdf", std::process::id()));
+    let limit = tangent::robot::load::MAX_URDF_BYTES as usize;
+    let mut text = String::from(r#"<robot name="big"><link name="a"/>"#);
+    text.push_str(&"<!-- padding -->".repeat(limit / 16 + 1));
+    text.push_str("</robot>");
+    std::fs::write(&path, &text).unwrap();
+    let e = Robot::from_file(&path).unwrap_err();
+    std::fs::remove_file(&path).unwrap();
+    assert_eq!(e.kind(), "too_large", "{e}");
+    assert!(e.to_string().contains(&limit.to_string()), "{e}");
+    // Just under the limit, the same padding loads.
+    let small = text.replacen(
+        &"<!-- padding -->".repeat(limit / 16 + 1),
+        "<!-- padding -->",
+        1,
+    );
+    assert!(Robot::from_urdf_str(&small, std::path::Path::new("."), &Default::default()).is_ok());
 }

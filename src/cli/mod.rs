@@ -2,6 +2,7 @@
 //! binary (`src/main.rs`) only parses arguments and reports errors.
 
 mod bench;
+pub mod lines;
 mod plan;
 pub mod robot;
 mod solve;
@@ -34,7 +35,7 @@ pub enum Command {
     Solve {
         /// Input file (default: standard input).
         file: Option<PathBuf>,
-        /// Worker threads (default: all cores).
+        /// Worker threads (1 to 1024; default: all cores).
         #[arg(long)]
         threads: Option<usize>,
     },
@@ -77,6 +78,9 @@ pub enum Command {
         chain: ChainArgs,
         /// Input file (default: standard input).
         file: Option<PathBuf>,
+        /// Worker threads (1 to 1024; default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Inverse kinematics: JSON lines {"position":[..], "orientation":[qx, qy, qz, qw]
     /// (optional: free if absent), "seed":[..] (optional)} in, {"q":[..],
@@ -87,6 +91,9 @@ pub enum Command {
         chain: ChainArgs,
         /// Input file (default: standard input).
         file: Option<PathBuf>,
+        /// Worker threads (1 to 1024; default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Plan a minimum-time move of the tip from joint configuration q0 to a
     /// Cartesian goal, follow it in joint space and check the joint limits.
@@ -233,6 +240,14 @@ pub enum CliError {
     /// Output could not be written.
     #[error("cannot write output: {0}")]
     Write(#[from] std::io::Error),
+    /// An output file could not be created or written.
+    #[error("cannot write {path}: {source}")]
+    WriteFile {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
     /// A single-problem command could not solve its problem.
     #[error("{0}")]
     Solve(#[from] crate::SolveError),
@@ -253,38 +268,20 @@ pub enum CliError {
     Planner(#[from] crate::planner::PlannerError),
 }
 
-/// Opens `file` (or standard input) for reading lines; returns the name to
-/// show in errors and the reader.
-pub(crate) fn open_input(
-    file: Option<&std::path::Path>,
-) -> Result<(String, Box<dyn std::io::BufRead>), CliError> {
-    use std::io::BufReader;
-    let name = file.map_or_else(|| "<stdin>".to_string(), |p| p.display().to_string());
-    let reader: Box<dyn std::io::BufRead> = match file {
-        Some(p) => Box::new(BufReader::new(std::fs::File::open(p).map_err(
-            |source| CliError::Read {
-                path: name.clone(),
-                source,
-            },
-        )?)),
-        None => Box::new(BufReader::new(std::io::stdin().lock())),
-    };
-    Ok((name, reader))
-}
-
 /// Writes a CSV file through `write`, buffered.
 pub(crate) fn write_file(
     path: &std::path::Path,
     write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
 ) -> Result<(), CliError> {
     use std::io::Write as _;
-    let file = std::fs::File::create(path).map_err(|source| CliError::Read {
+    let at = |source| CliError::WriteFile {
         path: path.display().to_string(),
         source,
-    })?;
+    };
+    let file = std::fs::File::create(path).map_err(at)?;
     let mut w = std::io::BufWriter::new(file);
-    write(&mut w)?;
-    w.flush()?;
+    write(&mut w).map_err(at)?;
+    w.flush().map_err(at)?;
     Ok(())
 }
 
@@ -322,18 +319,28 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             out.as_deref(),
         ),
         Command::Plan { file, out } => plan::run(&file, out.as_deref()),
-        Command::Fk { chain, file } => robot::stream_chain(
+        Command::Fk {
+            chain,
+            file,
+            threads,
+        } => robot::stream_chain(
             &chain.robot,
             chain.base.as_deref(),
             chain.tip.as_deref(),
             file.as_deref(),
+            threads,
             robot::fk_line,
         ),
-        Command::Ik { chain, file } => robot::stream_chain(
+        Command::Ik {
+            chain,
+            file,
+            threads,
+        } => robot::stream_chain(
             &chain.robot,
             chain.base.as_deref(),
             chain.tip.as_deref(),
             file.as_deref(),
+            threads,
             robot::ik_line,
         ),
         Command::Move {

@@ -7,7 +7,7 @@ use crate::collision::srdf::{generate, Srdf, SrdfOptions};
 use crate::collision::{
     check_path, CollisionModel, MeshMode, ModelOptions, PathCheckOptions, PathReport,
 };
-use crate::format::{error_line, parse_fk, parse_ik, record_line, JointsRecord, PoseRecord};
+use crate::format::{error_line, parse_fk, parse_ik, result_line, JointsRecord, PoseRecord};
 use crate::robot::ik::{self, IkOptions, IkStatus, Target};
 use crate::robot::motion::{follow, JointTrajectory, LimitReport, Orientation, Violation};
 use crate::robot::rbar::{max_rbar, RbarOptions};
@@ -15,7 +15,7 @@ use crate::robot::workspace::WorkspaceOptions;
 use crate::robot::{Chain, Robot, Workspace};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde_json::{json, Value};
-use std::io::{BufRead, BufWriter, Write};
+use std::io::Write;
 use std::path::Path;
 
 /// Loads the model and the chain from `base` (default: the root) to `tip`
@@ -44,6 +44,10 @@ fn limits_json(l: &crate::robot::Limits) -> Value {
     })
 }
 
+/// Most joint updates (samples times joints) `robot info` spends on the
+/// workspace estimate: about a minute on one core.
+const MAX_WORKSPACE_WORK: f64 = 1e9;
+
 /// `tangent robot info`: the model, its chain and a workspace estimate, as
 /// one JSON object.
 pub(super) fn info(
@@ -53,6 +57,15 @@ pub(super) fn info(
     samples: usize,
 ) -> Result<u8, CliError> {
     let (robot, chain) = load_chain(urdf, base, tip)?;
+    // The estimate costs one FK a sample (O(dof)) and 24 bytes a sample.
+    let work = samples as f64 * chain.dof().max(1) as f64;
+    if samples > crate::robot::workspace::MAX_SAMPLES || work > MAX_WORKSPACE_WORK {
+        return Err(CliError::Argument(format!(
+            "--samples {samples} on a {}-joint chain is {work:.1e} joint updates (limits: {} samples, {MAX_WORKSPACE_WORK:.0e} updates, about a minute); lower --samples",
+            chain.dof(),
+            crate::robot::workspace::MAX_SAMPLES
+        )));
+    }
     let ws = Workspace::estimate(
         &chain,
         &WorkspaceOptions {
@@ -110,66 +123,40 @@ pub(super) fn info(
     Ok(EXIT_OK)
 }
 
-/// Runs `line_fn` on every line of the input; returns the exit status.
-fn stream(
-    file: Option<&Path>,
-    mut line_fn: impl FnMut(&str) -> (String, bool),
-) -> Result<u8, CliError> {
-    let (name, reader) = super::open_input(file)?;
-    let mut out = BufWriter::new(std::io::stdout().lock());
-    let mut any_error = false;
-    for line in reader.lines() {
-        let line = line.map_err(|source| CliError::Read {
-            path: name.clone(),
-            source,
-        })?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let (text, failed) = line_fn(&line);
-        any_error |= failed;
-        out.write_all(text.as_bytes())?;
-        out.write_all(b"\n")?;
-    }
-    out.flush()?;
-    Ok(if any_error {
-        EXIT_RECORD_ERRORS
-    } else {
-        EXIT_OK
-    })
-}
-
-/// One `tangent fk` line.
-pub fn fk_line(chain: &Chain, line: &str) -> (String, bool) {
-    let rec = match parse_fk(line) {
+/// One `tangent fk` line (number `line`).
+pub fn fk_line(chain: &Chain, line: usize, text: &str) -> (String, bool) {
+    let rec = match parse_fk(text) {
         Ok(r) => r,
-        Err((id, e)) => return (error_line(id, e.kind(), e.to_string()), true),
+        Err((id, e)) => return (error_line(id, line, e.kind(), e.to_string()), true),
     };
     match chain.fk(&rec.q) {
         Ok(pose) => {
             let p = pose.translation.vector;
             let q = pose.rotation.coords; // (x, y, z, w)
-            (
-                record_line(&PoseRecord {
-                    id: rec.id,
-                    position: [p.x, p.y, p.z],
-                    orientation: [q.x, q.y, q.z, q.w],
-                }),
-                false,
-            )
+            let record = PoseRecord {
+                id: rec.id.clone(),
+                line,
+                position: [p.x, p.y, p.z],
+                orientation: [q.x, q.y, q.z, q.w],
+            };
+            match result_line(&record, rec.id, line) {
+                Ok(text) => (text, false),
+                Err(error) => (error, true),
+            }
         }
-        Err(e) => (error_line(rec.id, e.kind(), e.to_string()), true),
+        Err(e) => (error_line(rec.id, line, e.kind(), e.to_string()), true),
     }
 }
 
-/// One `tangent ik` line; a target that does not converge is a result with
-/// status `not_converged` and counts as a failure for the exit status.
-pub fn ik_line(chain: &Chain, line: &str) -> (String, bool) {
-    let rec = match parse_ik(line) {
+/// One `tangent ik` line (number `line`); a target that does not converge
+/// is a result with status `not_converged` and counts as a failure for the
+/// exit status.
+pub fn ik_line(chain: &Chain, line: usize, text: &str) -> (String, bool) {
+    let rec = match parse_ik(text) {
         Ok(r) => r,
-        Err((id, e)) => return (error_line(id, e.kind(), e.to_string()), true),
+        Err((id, e)) => return (error_line(id, line, e.kind(), e.to_string()), true),
     };
-    let fail = |kind, message: String| (error_line(rec.id.clone(), kind, message), true);
+    let fail = |kind, message: String| (error_line(rec.id.clone(), line, kind, message), true);
     let [x, y, z] = match rec.position.as_slice() {
         [x, y, z] => [*x, *y, *z],
         other => {
@@ -186,40 +173,44 @@ pub fn ik_line(chain: &Chain, line: &str) -> (String, bool) {
         None => Target::Position(Vector3::new(x, y, z)),
         Some(o) => match unit_quaternion(o) {
             Ok(q) => Target::Pose(Isometry3::from_parts(Translation3::new(x, y, z), q)),
-            Err(m) => return fail("invalid_field", m),
+            Err(m) => return fail("invalid_field", format!("field \"orientation\": {m}")),
         },
     };
     match ik::solve(chain, &target, rec.seed.as_deref(), &IkOptions::default()) {
-        Ok(sol) => (
-            record_line(&JointsRecord {
+        Ok(sol) => {
+            let record = JointsRecord {
                 id: rec.id.clone(),
+                line,
                 q: sol.q,
                 status: sol.status.name(),
                 position_error: sol.position_error,
                 orientation_error: sol.orientation_error,
                 iterations: sol.iterations,
-            }),
-            sol.status != IkStatus::Converged,
-        ),
+            };
+            match result_line(&record, rec.id.clone(), line) {
+                Ok(text) => (text, sol.status != IkStatus::Converged),
+                Err(error) => (error, true),
+            }
+        }
         Err(e) => fail(e.kind(), e.to_string()),
     }
 }
 
-/// A unit quaternion from `[x, y, z, w]` (normalized; zero or non-finite
-/// is an error).
-fn unit_quaternion(o: &[f64]) -> Result<UnitQuaternion<f64>, String> {
+/// A unit quaternion from `[x, y, z, w]` at any finite nonzero scale
+/// (scaled by its largest component before normalising, so neither tiny
+/// nor huge components under- or overflow); zero or non-finite is an error.
+pub(crate) fn unit_quaternion(o: &[f64]) -> Result<UnitQuaternion<f64>, String> {
     match o {
         [x, y, z, w] => {
-            let q = Quaternion::new(*w, *x, *y, *z);
-            let n = q.norm();
-            if n.is_finite() && n > 0.0 {
-                Ok(UnitQuaternion::from_quaternion(q))
-            } else {
-                Err(format!("field \"orientation\": not a rotation (norm {n})"))
+            let m = [x, y, z, w].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if !(m.is_finite() && m > 0.0) {
+                return Err(format!("not a rotation: [{x}, {y}, {z}, {w}]"));
             }
+            let q = Quaternion::new(w / m, x / m, y / m, z / m);
+            Ok(UnitQuaternion::from_quaternion(q))
         }
         other => Err(format!(
-            "field \"orientation\": expected 4 numbers [x, y, z, w], got {}",
+            "expected 4 numbers [x, y, z, w], got {}",
             other.len()
         )),
     }
@@ -232,10 +223,12 @@ pub(super) fn stream_chain(
     base: Option<&str>,
     tip: Option<&str>,
     file: Option<&Path>,
-    line_fn: fn(&Chain, &str) -> (String, bool),
+    threads: Option<usize>,
+    line_fn: fn(&Chain, usize, &str) -> (String, bool),
 ) -> Result<u8, CliError> {
+    let threads = super::lines::thread_count(threads)?;
     let (_, chain) = load_chain(urdf, base, tip)?;
-    stream(file, |line| line_fn(&chain, line))
+    super::lines::run_lines(file, threads, |n, text| line_fn(&chain, n, text))
 }
 
 /// Arguments of `tangent move`.
@@ -271,7 +264,13 @@ pub struct MoveArgs<'a> {
 
 fn vec3(field: &str, v: &[f64]) -> Result<Vector3<f64>, CliError> {
     match v {
-        [x, y, z] => Ok(Vector3::new(*x, *y, *z)),
+        [x, y, z] => match v.iter().position(|c| !c.is_finite()) {
+            Some(i) => Err(CliError::Argument(format!(
+                "--{field}: component {i} must be finite, got {}",
+                v[i]
+            ))),
+            None => Ok(Vector3::new(*x, *y, *z)),
+        },
         _ => Err(CliError::Argument(format!(
             "--{field} needs 3 comma-separated numbers, got {}",
             v.len()
@@ -322,7 +321,9 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
     let orientation = match (a.free, a.orientation) {
         (true, _) => Orientation::Free,
         (false, None) => Orientation::Hold,
-        (false, Some(o)) => Orientation::Slerp(unit_quaternion(o).map_err(CliError::Argument)?),
+        (false, Some(o)) => Orientation::Slerp(
+            unit_quaternion(o).map_err(|m| CliError::Argument(format!("--orientation: {m}")))?,
+        ),
     };
     let p0 = chain.fk(a.q0)?.translation.vector;
     let (rbar, binding, evaluations) = match a.rbar {
@@ -437,7 +438,7 @@ pub(super) fn srdf(
     ));
     let text = srdf.to_xml(&comments);
     match out {
-        Some(path) => std::fs::write(path, text).map_err(|source| CliError::Read {
+        Some(path) => std::fs::write(path, text).map_err(|source| CliError::WriteFile {
             path: path.display().to_string(),
             source,
         })?,

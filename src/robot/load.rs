@@ -37,12 +37,32 @@ impl Default for LoadOptions {
     }
 }
 
+/// Deepest XML nesting read (real URDFs nest about six deep; the XML
+/// parser recurses per level, so unbounded depth would overflow the stack).
+pub const MAX_XML_DEPTH: usize = 256;
+
+/// Largest URDF file read (bytes). urdf-rs (serde-xml-rs) holds about
+/// 4.7 KB per collision element while it parses (measured: 556 MB for a
+/// 13 MB file of 117 500 boxes, about 42 times the file), so 16 MiB needs
+/// up to about 700 MB. Real robot descriptions are well under 1 MB.
+pub const MAX_URDF_BYTES: u64 = 16 << 20;
+
 /// Reads `path` and builds the model.
 pub fn from_file(path: &Path, options: &LoadOptions) -> Result<Robot, RobotError> {
-    let text = std::fs::read_to_string(path).map_err(|source| RobotError::Io {
+    let io = |source| RobotError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
+    };
+    let size = std::fs::metadata(path).map_err(io)?.len();
+    if size > MAX_URDF_BYTES {
+        return Err(RobotError::TooLarge {
+            what: "the URDF file",
+            bytes: size,
+            limit: MAX_URDF_BYTES,
+            advice: "split the model or simplify its geometry",
+        });
+    }
+    let text = std::fs::read_to_string(path).map_err(io)?;
     let dir = path.parent().unwrap_or_else(|| Path::new("."));
     from_str(&text, dir, Some(path), options)
 }
@@ -55,6 +75,12 @@ pub fn from_str(
     options: &LoadOptions,
 ) -> Result<Robot, RobotError> {
     let shown = source.map_or_else(|| PathBuf::from("<string>"), Path::to_path_buf);
+    if xml_depth_exceeds(text, MAX_XML_DEPTH) {
+        return Err(RobotError::TooDeep {
+            path: shown,
+            limit: MAX_XML_DEPTH,
+        });
+    }
     let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse {
         path: shown.clone(),
         message: one_line(&e.to_string()),
@@ -160,6 +186,60 @@ pub fn from_str(
     })
 }
 
+/// `true` when elements nest deeper than `limit` in `text` (comments,
+/// CDATA, processing instructions, declarations and quoted attribute
+/// values are skipped; malformed XML is left to the parser).
+fn xml_depth_exceeds(text: &str, limit: usize) -> bool {
+    let b = text.as_bytes();
+    let (mut i, mut depth) = (0usize, 0usize);
+    let skip_to = |from: usize, end: &[u8]| {
+        b[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(b.len(), |p| from + p + end.len())
+    };
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_to(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_to(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = skip_to(i + 2, b"?>");
+        } else if rest.starts_with(b"<!") {
+            i = skip_to(i + 2, b">");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(i + 2, b">");
+        } else {
+            // An opening tag: find its end outside quotes.
+            let mut j = i + 1;
+            let mut quote = None;
+            while j < b.len() {
+                match (quote, b[j]) {
+                    (None, b'"' | b'\'') => quote = Some(b[j]),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if !(j > 0 && j < b.len() && b[j - 1] == b'/') {
+                depth += 1;
+                if depth > limit {
+                    return true;
+                }
+            }
+            i = j + 1;
+        }
+    }
+    false
+}
+
 fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
@@ -220,10 +300,10 @@ fn joint(j: &urdf_rs::Joint, parent: usize, child: usize) -> Result<Joint, Robot
     let l = &j.limit;
     let limits = match kind {
         JointKind::Revolute | JointKind::Prismatic => {
-            if l.lower.is_nan() {
+            if !l.lower.is_finite() {
                 return Err(bad("lower limit", l.lower));
             }
-            if l.upper.is_nan() {
+            if !l.upper.is_finite() {
                 return Err(bad("upper limit", l.upper));
             }
             if !(l.lower <= l.upper) {

@@ -26,6 +26,10 @@ use crate::solver::Solution;
 use crate::tolerances;
 use nalgebra::{Cholesky, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6, LU, U6};
 
+/// Largest joint trajectory [`follow`] builds (bytes: 8 per sample for
+/// the time and 24 per joint for `q`, `q'`, `q''`): 1 GiB.
+pub const MAX_TRAJECTORY_BYTES: u64 = 1 << 30;
+
 /// How the tip's orientation moves along a plan.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Orientation {
@@ -434,7 +438,17 @@ pub fn follow(
         total: turn,
     };
 
-    let expected = (tf * rate_hz).ceil() as usize + 2;
+    let expected_f = (tf * rate_hz).ceil() + 2.0;
+    let bytes = expected_f * (8.0 + 24.0 * n as f64);
+    if !(bytes <= MAX_TRAJECTORY_BYTES as f64) {
+        return Err(RobotError::TooLarge {
+            what: "the joint trajectory",
+            bytes: bytes.min(u64::MAX as f64) as u64,
+            limit: MAX_TRAJECTORY_BYTES,
+            advice: "lower the sample rate or raise rbar",
+        });
+    }
+    let expected = expected_f as usize;
     let mut out = JointTrajectory {
         joint_names: chain.joints().iter().map(|j| j.name.clone()).collect(),
         times: Vec::with_capacity(expected),

@@ -127,9 +127,21 @@ impl Grid {
 /// fraction of the largest (rounding level of FK).
 const PLANAR_SPREAD: f64 = 1e-9;
 
+/// Most joint-space samples an estimate takes (each holds a 24-byte tip
+/// position: 240 MB at the most).
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 impl Workspace {
-    /// Samples the chain's joint space and builds the estimate.
+    /// Samples the chain's joint space and builds the estimate (at most
+    /// [`MAX_SAMPLES`] samples).
     pub fn estimate(chain: &Chain, options: &WorkspaceOptions) -> Result<Workspace, RobotError> {
+        if options.samples > MAX_SAMPLES {
+            return Err(RobotError::InvalidValue {
+                field: "samples",
+                index: 0,
+                value: options.samples as f64,
+            });
+        }
         if options.samples == 0 || options.resolution < 4 {
             return Err(RobotError::InvalidValue {
                 field: if options.samples == 0 {
