@@ -349,6 +349,20 @@ fn loaders_and_arguments_refuse_what_would_crash_or_exhaust_the_machine() {
     star += "</robot>";
     let star = scratch("star.urdf", &star);
     one_line_refusal(&["fk", "--robot", &star], "and 9992 more");
+    // A chain of 10^4 revolute links: the default workspace estimate would
+    // run for minutes; it is refused at once with its cost.
+    let mut chain = String::from(r#"<robot name="long"><link name="l0"/>"#);
+    for i in 1..=10_000 {
+        chain += &format!(
+            r#"<link name="l{i}"/><joint name="j{i}" type="revolute"><parent link="l{}"/><child link="l{i}"/><origin xyz="0.01 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>"#,
+            i - 1
+        );
+    }
+    chain += "</robot>";
+    let chain = scratch("chain.urdf", &chain);
+    let clock = std::time::Instant::now();
+    one_line_refusal(&["robot", "info", &chain], "1.0e10 joint updates");
+    assert!(clock.elapsed().as_secs() < 30);
 }
 
 #[test]
