@@ -57,6 +57,15 @@ impl AnySolution {
         each!(self, s => s.law.paper_constants())
     }
 
+    /// The law's `(a, b)` in the input's coordinates (see
+    /// [`crate::Solution::law_coefficients`]).
+    pub fn law_coefficients(&self) -> (Vec<f64>, Vec<f64>) {
+        each!(self, s => {
+            let (a, b) = s.law_coefficients();
+            (a.as_slice().to_vec(), b.as_slice().to_vec())
+        })
+    }
+
     /// Dimension n.
     pub fn dim(&self) -> usize {
         match self {

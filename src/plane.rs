@@ -156,10 +156,13 @@ pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Red
         0.0
     };
     let z1 = b1.dot(&zh) / sz;
-    if np == 0.0 || nzh == 0.0 {
+    // |perp| = |w_hat|^2 |z_hat_perp|: below COLINEAR_DATA of |z_hat| the
+    // data is solved as colinear (the minimum time differs from the 1-D one
+    // by the square of that angle, and the perpendicular velocity left is
+    // that angle times |z0|, both far inside the contract).
+    if np == 0.0 || nzh == 0.0 || np <= crate::tolerances::COLINEAR_DATA * nwh * nwh * nzh {
         return line(b1, nw, z1);
     }
-    // |perp| = |w_hat|^2 |z_hat_perp|.
     let z2 = np / (nwh * nwh) / sz;
     let mut tau = SMatrix::<f64, 2, N>::zeros();
     tau.set_row(0, &b1.transpose());
@@ -215,13 +218,17 @@ mod tests {
 
     #[test]
     fn near_colinear_perpendicular_part_is_exact() {
-        // z0 = 3 w0 + 1e-200 * (unit vector perpendicular to w0), exactly representable.
+        // z0 = 3 w0 + 1e-14 * (unit vector perpendicular to w0), exactly
+        // representable, just above COLINEAR_DATA.
         let w0 = Vector3::new(1.0, 1.0, 0.0);
-        let z0 = Vector3::new(3.0, 3.0, 1e-200);
+        let z0 = Vector3::new(3.0, 3.0, 1e-14);
         let r = reduce(&w0, &z0);
         assert_eq!(r.span, Span::Plane);
-        assert!((r.z[1] - 1e-200).abs() < 1e-215, "{}", r.z[1]);
+        assert!((r.z[1] - 1e-14).abs() < 1e-29, "{}", r.z[1]);
         assert!((r.z[0] - 3.0 * 2f64.sqrt()).abs() < 1e-15);
+        // Below it, the data is solved as colinear.
+        let r = reduce(&w0, &Vector3::new(3.0, 3.0, 1e-200));
+        assert_eq!(r.span, Span::Line);
     }
 
     #[test]

@@ -33,6 +33,13 @@ pub const STATE_REFINEMENT_BELOW: f64 = 1e-2;
 /// [`STATE_RESIDUAL`], the verification contract.
 pub const STATE_REFINED: f64 = 8e-12;
 
+/// Data whose velocity is within this angle (rad, as `|z0 perp| / |z0|`) of
+/// the line of the position is solved as colinear (the exact 1-D law): the
+/// planar solver's `T` loses up to 1e-14 there (found by
+/// `tests/verify_certificate.rs` at 3.5e-17 rad), while the 1-D time differs
+/// from the true one by the square of the angle.
+pub const COLINEAR_DATA: f64 = 1e-15;
+
 /// Most Newton iterations of the fast planar solver before it reports
 /// `SolveStatus::NotConverged`.
 pub const MAX_NEWTON_ITERATIONS: usize = 60;
@@ -125,3 +132,11 @@ pub const ADVANCE_FRACTION: f64 = 0.5;
 /// (or pair of bodies) along one path before the check reports
 /// `NoProgress` (a bug; far more than any real path needs).
 pub const MAX_ADVANCE_STEPS: usize = 1_000_000;
+
+// ---- Certificates of claimed solutions ([`crate::verify::law`]) ----
+
+/// Contract checked by [`crate::verify::law::certify`]: relative slack for
+/// the rounding of the claimed `T` itself when it is compared with the time
+/// bounds computed from the data (64 eps; the bounds' own rounding is added
+/// from their computation).
+pub const CLAIMED_TIME_ROUNDING: f64 = 64.0 * f64::EPSILON;

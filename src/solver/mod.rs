@@ -138,6 +138,17 @@ impl<const N: usize> Solution<N> {
         )
     }
 
+    /// The law in the input's coordinates, `r(t) = rbar (a + b t) / |a + b t|`:
+    /// `(a, b)` with `a = Lambda (e + p T)` and `b = -Lambda p`, the form
+    /// [`crate::verify::law::certify`] and `tangent verify` check.
+    pub fn law_coefficients(&self) -> (SVector<f64, N>, SVector<f64, N>) {
+        let l = &self.law;
+        (
+            self.plane.lift(&(l.e + l.p * l.t_final)),
+            self.plane.lift(&(-l.p)),
+        )
+    }
+
     /// The acceleration bound the problem was solved for.
     #[inline]
     pub fn rbar(&self) -> f64 {

@@ -1,9 +1,17 @@
 //! Verification of a solution: is the state reached, the bound respected,
 //! and are the optimality conditions met?
 //!
-//! [`verify`] recomputes everything from the [`Solution`] alone and returns
-//! the residuals; [`Verification::check`] compares them with the contract in
+//! [`law::certify`] checks any claimed solution from the claim alone (data,
+//! `T`, and the law's `(a, b)`), sharing no code with the solver: the law
+//! integrated forward by quadrature ([`quadrature`]) must end at rest at the
+//! goal, and `T` must lie between bounds computed from the data; see
+//! [`law`] for what that proves. [`verify`] recomputes the residuals of a
+//! [`Solution`], its `end_error` by that forward integration;
+//! [`Verification::check`] compares them with the contract in
 //! [`crate::tolerances`].
+
+pub mod law;
+pub mod quadrature;
 
 use crate::solver::{one_d, Case, Solution};
 use crate::tolerances;
@@ -16,7 +24,9 @@ pub struct Verification {
     /// `|w(0) - w0| / (rbar T^2) + |z(0) - z0| / (rbar T)`, with `w(0), z(0)`
     /// the closed-form trajectory at `t = 0`.
     pub start_error: f64,
-    /// The same measure of `(w(T), z(T))` against rest at the goal.
+    /// The same measure of `(w(T), z(T))` against rest at the goal, with
+    /// `w(T), z(T)` from the law integrated forward from the data by
+    /// quadrature ([`law::certify`]'s `end_state`), not from the closed form.
     pub end_error: f64,
     /// Largest `| |r(t)| - rbar | / rbar` over 65 instants in `[0, T)`.
     pub control_norm_error: f64,
@@ -217,8 +227,19 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
     let err = |dw: f64, dz: f64| dw / (rbar * tf * tf) + dz / (rbar * tf);
     let s0 = sol.state(0.0);
     let start_error = err((s0.position - sol.w0).norm(), (s0.velocity - sol.z0).norm());
-    let s1 = sol.state(tf);
-    let end_error = err(s1.position.norm(), s1.velocity.norm());
+    let (a, b) = sol.law_coefficients();
+    let claim = law::Claim {
+        w0: sol.w0.as_slice(),
+        z0: sol.z0.as_slice(),
+        rbar,
+        t_final: tf,
+        a: a.as_slice(),
+        b: b.as_slice(),
+    };
+    let end_error = law::certify(&claim)
+        .ok()
+        .and_then(|c| c.get("end_state").map(|e| e.value))
+        .unwrap_or(f64::INFINITY);
     let control_norm_error = (0..65)
         .map(|k| {
             let t = tf * k as f64 / 65.0;

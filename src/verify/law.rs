@@ -1,0 +1,386 @@
+//! A certificate for any claimed solution, computed from the claim alone:
+//! the data `(w0, z0, rbar)`, a time `T` and a control law
+//! `r(t) = rbar (a + b t) / |a + b t|` in the data's coordinates. Nothing
+//! here calls the solver or its closed-form moments.
+//!
+//! What the checks prove, together:
+//! * **`end_state`**: the law, integrated forward from the data by adaptive
+//!   Gauss-Kronrod quadrature in compensated sums, ends at rest at the goal
+//!   at `T`, to [`STATE_RESIDUAL`](crate::tolerances::STATE_RESIDUAL) in the
+//!   measure `|w(T)| / (rbar T^2) + |z(T)| / (rbar T)`. So `T` is feasible,
+//!   `T >= T*`.
+//! * **The law's form is the optimality condition.** With the costates
+//!   `h(t) = -k (a + b t)` and `g = k b`, the control `-rbar h/|h|` is the law,
+//!   the Hamiltonian `1 + g.z - rbar |h|` is constant along the motion, and
+//!   at `T` (where `z = 0`) it is `1 - k rbar |a + b T|`, zero for
+//!   `k = 1 / (rbar |a + b T|) > 0`. So a law of this form that reaches the
+//!   goal meets every condition of Pontryagin's principle (`H = 0`, eq. (17)
+//!   included), which for this linear problem are sufficient: `T = T*`. No
+//!   separate costate check is needed, and none is made.
+//! * **`lower_bound`, `upper_bound`**: `T` lies between the largest 1-D
+//!   projection bound and the stop-then-go bound, each computed from the
+//!   data here, with a slack from rounding only: of those computations (16
+//!   eps of their condition, at most the square root of 16 eps of the
+//!   data's size near the switching surface, where they are Hoelder-1/2)
+//!   and of the claimed `T` itself (as much again, since near a bound `T`
+//!   is the same function of the data, plus
+//!   [`CLAIMED_TIME_ROUNDING`](crate::tolerances::CLAIMED_TIME_ROUNDING)).
+//!   Near the switching surface a law that nearly reaches the goal can
+//!   belong to a `T` off by the square root of the end-state tolerance;
+//!   these bounds pin `T` there.
+//! * **`turn`**: for data that is not colinear (`z0` more than
+//!   [`COLINEAR_ANGLE`] off the line of `w0`) the line `a + b t` must not
+//!   pass through zero on `[0, T]` (the control turns by less than 180
+//!   degrees, strictly); a bang-bang law is optimal only for colinear data.
+
+use super::quadrature::integrate;
+use crate::solver::one_d;
+use crate::tolerances;
+use nalgebra::Vector2;
+use thiserror::Error;
+
+/// A claimed solution, in the data's coordinates (n = 1, 2 or 3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Claim<'a> {
+    /// Initial position relative to the goal.
+    pub w0: &'a [f64],
+    /// Initial velocity.
+    pub z0: &'a [f64],
+    /// The acceleration bound.
+    pub rbar: f64,
+    /// The claimed minimum time.
+    pub t_final: f64,
+    /// The law's direction at t = 0 (any scale).
+    pub a: &'a [f64],
+    /// Its rate.
+    pub b: &'a [f64],
+}
+
+/// Why a claim cannot be checked.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ClaimError {
+    /// The vectors do not all have the same length 1 to 3.
+    #[error("w0, z0, a and b must have the same length, 1 to 3; got {0:?}")]
+    Dimension([usize; 4]),
+    /// A number is NaN or infinite.
+    #[error("{field}[{index}] is not finite: {value}")]
+    NonFinite {
+        /// The field.
+        field: &'static str,
+        /// The component.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// `rbar` is not positive.
+    #[error("rbar must be positive and finite, got {0}")]
+    InvalidBound(f64),
+    /// `T` is negative.
+    #[error("T must be non-negative, got {0}")]
+    InvalidTime(f64),
+}
+
+impl ClaimError {
+    /// A short machine-readable name of the error kind.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ClaimError::Dimension(_) => "dimension_mismatch",
+            ClaimError::NonFinite { .. } => "non_finite",
+            ClaimError::InvalidBound(_) => "invalid_bound",
+            ClaimError::InvalidTime(_) => "invalid_time",
+        }
+    }
+}
+
+/// One check of a certificate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Check {
+    /// Its name (`end_state`, `lower_bound`, `upper_bound`, `turn`).
+    pub name: &'static str,
+    /// The measured value.
+    pub value: f64,
+    /// The limit it must not exceed (`turn`: must stay below, strictly,
+    /// for data that is not colinear).
+    pub limit: f64,
+    /// Whether it holds.
+    pub ok: bool,
+}
+
+/// The checks of a claim.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Certificate {
+    /// Every check, in a fixed order.
+    pub checks: Vec<Check>,
+}
+
+impl Certificate {
+    /// `true` when every check holds.
+    pub fn ok(&self) -> bool {
+        self.checks.iter().all(|c| c.ok)
+    }
+
+    /// The check called `name`.
+    pub fn get(&self, name: &str) -> Option<&Check> {
+        self.checks.iter().find(|c| c.name == name)
+    }
+}
+
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    x.iter().zip(y).map(|(a, b)| a * b).sum()
+}
+
+fn norm(x: &[f64]) -> f64 {
+    let m = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    m * x.iter().map(|v| (v / m).powi(2)).sum::<f64>().sqrt()
+}
+
+/// Angle (rad) between `z0` and the line of `w0` below which the data is
+/// treated as colinear by the `turn` check.
+pub const COLINEAR_ANGLE: f64 = 1e-10;
+
+/// The data in plane coordinates of its own (Gram-Schmidt on `w0`, `z0`).
+fn planar(w0: &[f64], z0: &[f64]) -> (Vector2<f64>, Vector2<f64>, bool) {
+    let nw = norm(w0);
+    let nz = norm(z0);
+    let e1: Vec<f64> = if nw > 0.0 {
+        w0.iter().map(|v| v / nw).collect()
+    } else if nz > 0.0 {
+        z0.iter().map(|v| v / nz).collect()
+    } else {
+        return (Vector2::zeros(), Vector2::zeros(), false);
+    };
+    let along = dot(z0, &e1);
+    let across: Vec<f64> = z0.iter().zip(&e1).map(|(z, e)| z - along * e).collect();
+    let nc = norm(&across);
+    // Colinear for the turn check when z0 is within COLINEAR_ANGLE of the
+    // line of w0: closer than that, the optimal law's closest approach to
+    // zero is at rounding level and its turn is pi within rounding.
+    let colinear = !(nc > COLINEAR_ANGLE * nz);
+    let w = Vector2::new(dot(w0, &e1), 0.0);
+    let z = Vector2::new(along, if colinear { 0.0 } else { nc });
+    (w, z, !colinear)
+}
+
+/// Absolute rounding error (s) of a time `v + 2 sqrt(q)` (scaled problem)
+/// whose radicand `q` was computed from terms of size `size`: 16 eps of
+/// `size / sqrt(q)`, but at most `2 sqrt(16 eps size)` (where `q` is at
+/// rounding level, the time is Hoelder-1/2 in the data).
+fn sqrt_slack(v: f64, q: f64, size: f64) -> f64 {
+    let e = 16.0 * f64::EPSILON;
+    let linear = e * (v.abs() + size / q.max(f64::MIN_POSITIVE).sqrt());
+    linear.min(e * v.abs() + 2.0 * (e * size).sqrt())
+}
+
+/// The largest 1-D projection bound (scaled problem, rbar = 1) and its
+/// slack: for every unit `d` in the plane, `T >= T1(d.w, d.z)`.
+fn lower_bound(w: Vector2<f64>, z: Vector2<f64>) -> (f64, f64) {
+    let t1 = |phi: f64| {
+        let d = Vector2::new(phi.cos(), phi.sin());
+        one_d::solve(d.dot(&w), d.dot(&z)).t_final
+    };
+    let n = 256;
+    let (mut best, mut arg) = (0.0, 0.0);
+    for k in 0..n {
+        let phi = std::f64::consts::TAU * k as f64 / n as f64;
+        let v = t1(phi);
+        if v > best {
+            (best, arg) = (v, phi);
+        }
+    }
+    let h = std::f64::consts::TAU / n as f64;
+    let (mut a, mut b) = (arg - h, arg + h);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..60 {
+        let (c, d) = (b - g * (b - a), a + g * (b - a));
+        if t1(c) > t1(d) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    let mid = 0.5 * (a + b);
+    let phi = if t1(mid) > best { mid } else { arg };
+    let d = Vector2::new(phi.cos(), phi.sin());
+    let (x, v) = (d.dot(&w), d.dot(&z));
+    // Mirrored so that the radicand is v^2 / 2 + x with x + v|v|/2 >= 0.
+    let (x, v) = if x + v * v.abs() / 2.0 < 0.0 {
+        (-x, -v)
+    } else {
+        (x, v)
+    };
+    let bound = t1(phi);
+    (bound, sqrt_slack(v, v * v / 2.0 + x, v * v / 2.0 + x.abs()))
+}
+
+/// The stop-then-go bound (scaled problem) and its slack.
+fn upper_bound(w: Vector2<f64>, z: Vector2<f64>) -> (f64, f64) {
+    let nz = z.norm();
+    let stop = w + z * (nz / 2.0);
+    let s = stop.norm();
+    let size = w.norm() + nz * nz / 2.0;
+    (nz + 2.0 * s.sqrt(), sqrt_slack(nz, s, size))
+}
+
+/// Checks a claim; see the module documentation for what each check
+/// proves.
+pub fn certify(claim: &Claim<'_>) -> Result<Certificate, ClaimError> {
+    let n = claim.w0.len();
+    let lengths = [n, claim.z0.len(), claim.a.len(), claim.b.len()];
+    if !(1..=3).contains(&n) || lengths.iter().any(|&l| l != n) {
+        return Err(ClaimError::Dimension(lengths));
+    }
+    for (field, v) in [
+        ("w0", claim.w0),
+        ("z0", claim.z0),
+        ("a", claim.a),
+        ("b", claim.b),
+    ] {
+        if let Some(index) = v.iter().position(|x| !x.is_finite()) {
+            return Err(ClaimError::NonFinite {
+                field,
+                index,
+                value: v[index],
+            });
+        }
+    }
+    if !(claim.rbar > 0.0 && claim.rbar.is_finite()) {
+        return Err(ClaimError::InvalidBound(claim.rbar));
+    }
+    let tf = claim.t_final;
+    if !(tf >= 0.0 && tf.is_finite()) {
+        return Err(ClaimError::InvalidTime(tf));
+    }
+    let rbar = claim.rbar;
+    let scaled = |v: &[f64]| -> Vec<f64> { v.iter().map(|x| x / rbar).collect() };
+    let (w, z, is_planar) = planar(&scaled(claim.w0), &scaled(claim.z0));
+    let mut checks = Vec::with_capacity(4);
+    let end = end_state(claim);
+    checks.push(Check {
+        name: "end_state",
+        value: end,
+        limit: tolerances::STATE_RESIDUAL,
+        ok: end <= tolerances::STATE_RESIDUAL,
+    });
+    let (lb, lb_slack) = lower_bound(w, z);
+    let (ub, ub_slack) = upper_bound(w, z);
+    let relative = |x: f64| if tf > 0.0 { x / tf } else { x };
+    let own = tolerances::CLAIMED_TIME_ROUNDING;
+    // Where T is close to a bound it is the same function of the data, so
+    // its own rounding is as large as the bound's: the slack counts twice.
+    let (value, limit) = (relative(lb - tf), 2.0 * relative(lb_slack) + own);
+    checks.push(Check {
+        name: "lower_bound",
+        value,
+        limit,
+        ok: value <= limit,
+    });
+    let (value, limit) = (relative(tf - ub), 2.0 * relative(ub_slack) + own);
+    checks.push(Check {
+        name: "upper_bound",
+        value,
+        limit,
+        ok: value <= limit,
+    });
+    let turn = turn(claim.a, claim.b, tf);
+    checks.push(Check {
+        name: "turn",
+        value: turn,
+        limit: std::f64::consts::PI,
+        ok: if is_planar {
+            turn < std::f64::consts::PI
+        } else {
+            turn <= std::f64::consts::PI
+        },
+    });
+    Ok(Certificate { checks })
+}
+
+/// Total turn of the direction of `a + b t` over `[0, T]`: pi when the line
+/// passes through zero there.
+fn turn(a: &[f64], b: &[f64], tf: f64) -> f64 {
+    let bb = dot(b, b);
+    let s = if bb > 0.0 {
+        (-dot(a, b) / bb).clamp(0.0, tf)
+    } else {
+        0.0
+    };
+    let at = |t: f64| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x + y * t).collect() };
+    let (v0, v1, vs) = (at(0.0), at(tf), at(s));
+    let scale = norm(a) + norm(b) * tf;
+    if !(norm(&vs) > 4.0 * f64::EPSILON * scale) {
+        return std::f64::consts::PI;
+    }
+    // Kahan's angle between unit vectors, accurate near 0 and near pi.
+    let (n0, n1) = (norm(&v0), norm(&v1));
+    if !(n0 > 0.0 && n1 > 0.0) {
+        return std::f64::consts::PI;
+    }
+    let diff: Vec<f64> = v0.iter().zip(&v1).map(|(x, y)| x / n0 - y / n1).collect();
+    let sum: Vec<f64> = v0.iter().zip(&v1).map(|(x, y)| x / n0 + y / n1).collect();
+    2.0 * norm(&diff).atan2(norm(&sum))
+}
+
+/// The forward residual `|w(T)| / (rbar T^2) + |z(T)| / (rbar T)` of the law
+/// from the data (exactly zero data for `T = 0`); infinite when the
+/// quadrature does not converge.
+fn end_state(claim: &Claim<'_>) -> f64 {
+    let (tf, rbar, n) = (claim.t_final, claim.rbar, claim.w0.len());
+    if tf == 0.0 {
+        let rest = claim.w0.iter().chain(claim.z0).all(|&v| v == 0.0);
+        return if rest { 0.0 } else { f64::INFINITY };
+    }
+    let (a, b) = (claim.a, claim.b);
+    let (na, nb) = (norm(a), norm(b));
+    // Dimensionless integrands: u(t) / T and (1 - t/T) u(t) / T, so that
+    // z(T) / (rbar T) = z0 / (rbar T) + I1 and
+    // w(T) / (rbar T^2) = w0 / (rbar T^2) + z0 / (rbar T) + I2. The
+    // direction of a + b t carries the rounding of that sum, eps (|a| +
+    // |b| t) / |a + b t| (large where a large costate nearly cancels): the
+    // claim's own precision, reported to the quadrature.
+    let f = |t: f64| {
+        let mut v = [0.0; 3];
+        for i in 0..n {
+            v[i] = a[i] + b[i] * t;
+        }
+        let m = norm(&v[..n]);
+        let mut out = [0.0; 6];
+        if !(m > 0.0) {
+            return (out, 1.0 / tf);
+        }
+        for i in 0..n {
+            let u = v[i] / m / tf;
+            out[i] = u;
+            out[3 + i] = (1.0 - t / tf) * u;
+        }
+        (out, 2.0 * f64::EPSILON * (na + nb * t) / m / tf)
+    };
+    let bb = dot(b, b);
+    let mut breaks = Vec::new();
+    if bb > 0.0 {
+        let s = -dot(a, b) / bb;
+        if s > 0.0 && s < tf {
+            breaks.push(s);
+        }
+    }
+    let q = integrate(f, 0.0, tf, &breaks, 1e-15, 60);
+    if !q.converged {
+        return f64::INFINITY;
+    }
+    let mut dz = 0.0;
+    let mut dw = 0.0;
+    for i in 0..n {
+        let zs = claim.z0[i] / (rbar * tf);
+        let z_end = zs + q.value[i];
+        let mut w_end = super::quadrature::Sum::default();
+        w_end.add(claim.w0[i] / (rbar * tf * tf));
+        w_end.add(zs);
+        w_end.add(q.value[3 + i]);
+        dz += z_end * z_end;
+        dw += w_end.value() * w_end.value();
+    }
+    dw.sqrt() + dz.sqrt()
+}

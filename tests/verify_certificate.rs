@@ -1,0 +1,168 @@
+//! The certificate can fail: true solutions of every family pass
+//! `verify::law::certify`, and the same claims with `T`, the law's
+//! direction or its slope perturbed by 1e-8 relative fail it.
+
+mod common;
+
+use common::{family, FAMILIES};
+use nalgebra::{Unit, Vector3};
+use tangent::verify::law::{certify, Claim};
+use tangent::{solve, Case};
+
+const N: usize = 2_000;
+const PERTURBATION: f64 = 1e-8;
+
+#[test]
+fn true_solutions_pass_and_every_mutation_fails() {
+    for (f, name) in FAMILIES.iter().enumerate() {
+        let (mut checked, mut skipped) = (0, 0);
+        for (k, (w0, z0, rbar)) in family(name, N, 7000 + f as u64).iter().enumerate() {
+            let s = solve(w0, z0, *rbar).unwrap();
+            let tf = s.t_final();
+            if tf == 0.0 || matches!(s.case, Case::Rest) {
+                skipped += 1;
+                continue;
+            }
+            let (a, b) = s.law_coefficients();
+            let claim = |t: f64, a: &Vector3<f64>, b: &Vector3<f64>| {
+                let (a, b) = (*a, *b);
+                move |f: &dyn Fn(&Claim<'_>) -> bool| {
+                    f(&Claim {
+                        w0: w0.as_slice(),
+                        z0: z0.as_slice(),
+                        rbar: *rbar,
+                        t_final: t,
+                        a: a.as_slice(),
+                        b: b.as_slice(),
+                    })
+                }
+            };
+            let passes = |c: &Claim<'_>| certify(c).unwrap().ok();
+            let truth = certify(&Claim {
+                w0: w0.as_slice(),
+                z0: z0.as_slice(),
+                rbar: *rbar,
+                t_final: tf,
+                a: a.as_slice(),
+                b: b.as_slice(),
+            })
+            .unwrap();
+            assert!(truth.ok(), "{name} case {k}: the true solution fails: {:?}\nw0 = {:?} z0 = {:?} rbar = {rbar:e} T = {tf:e}", truth.checks, w0.as_slice(), z0.as_slice());
+            // A direction in the plane of the motion, across a (or any
+            // across a for colinear data).
+            let plane_normal = w0.cross(z0);
+            let axis = if plane_normal.norm() > 1e-12 * w0.norm() * z0.norm() {
+                Unit::new_normalize(plane_normal)
+            } else {
+                Unit::new_normalize(
+                    a.cross(&Vector3::x())
+                        .try_normalize(1e-9)
+                        .unwrap_or_else(|| a.cross(&Vector3::y())),
+                )
+            };
+            // Both law mutations are 1e-8 of the law's scale |a| + |b| T,
+            // across a in the plane of the motion.
+            let across = axis.cross(&a).normalize();
+            let scale = a.norm() + b.norm() * tf;
+            let turned = a + across * (PERTURBATION * scale);
+            let slope = b + across * (PERTURBATION * scale / tf);
+            for (what, mutant) in [
+                ("T up", claim(tf * (1.0 + PERTURBATION), &a, &b)),
+                ("T down", claim(tf * (1.0 - PERTURBATION), &a, &b)),
+                ("direction", claim(tf, &turned, &b)),
+                ("slope", claim(tf, &a, &slope)),
+            ] {
+                assert!(
+                    !mutant(&passes),
+                    "{name} case {k}: the {what} mutation passes: {:?}\nw0 = {w0:?}, z0 = {z0:?}, a = {a:?}, b = {b:?}",
+                    mutant(&|c: &Claim<'_>| { println!("{:?}", certify(c).unwrap().checks); true })
+                );
+            }
+            checked += 1;
+        }
+        println!(
+            "{name}: {checked} solutions certified, 4 mutations each rejected ({skipped} at rest)"
+        );
+        assert!(
+            checked >= N * 9 / 10,
+            "{name}: only {checked} of {N} checked"
+        );
+    }
+}
+
+#[test]
+fn a_time_above_the_stop_then_go_bound_fails_even_at_the_switching_surface() {
+    // Moving straight at the goal a little under the braking speed, slightly
+    // off the line: T is within 1e-7 of the stop-then-go bound.
+    let w0 = Vector3::new(1.0, 0.0, 0.0);
+    let z0 = Vector3::new(-(2.0f64).sqrt() * (1.0 - 1e-9), 1e-9, 0.0);
+    let s = solve(&w0, &z0, 1.0).unwrap();
+    let (a, b) = s.law_coefficients();
+    let tf = s.t_final();
+    let check = |t: f64| {
+        certify(&Claim {
+            w0: w0.as_slice(),
+            z0: z0.as_slice(),
+            rbar: 1.0,
+            t_final: t,
+            a: a.as_slice(),
+            b: b.as_slice(),
+        })
+        .unwrap()
+    };
+    assert!(check(tf).ok(), "{:?}", check(tf).checks);
+    let late = check(tf * (1.0 + 3.5e-7));
+    assert!(!late.ok());
+    assert!(!late.get("upper_bound").unwrap().ok || !late.get("end_state").unwrap().ok);
+}
+
+#[test]
+fn malformed_claims_are_errors() {
+    let v = [1.0, 0.0];
+    let bad = |c: Claim<'_>| certify(&c).unwrap_err().kind();
+    let ok = Claim {
+        w0: &v,
+        z0: &v,
+        rbar: 1.0,
+        t_final: 1.0,
+        a: &v,
+        b: &v,
+    };
+    assert_eq!(bad(Claim { a: &[1.0], ..ok }), "dimension_mismatch");
+    assert_eq!(bad(Claim { rbar: 0.0, ..ok }), "invalid_bound");
+    assert_eq!(
+        bad(Claim {
+            t_final: -1.0,
+            ..ok
+        }),
+        "invalid_time"
+    );
+    assert_eq!(
+        bad(Claim {
+            b: &[f64::NAN, 0.0],
+            ..ok
+        }),
+        "non_finite"
+    );
+    // T = 0 certifies only data at rest at the goal.
+    assert!(certify(&Claim {
+        w0: &[0.0],
+        z0: &[0.0],
+        rbar: 1.0,
+        t_final: 0.0,
+        a: &[1.0],
+        b: &[0.0]
+    })
+    .unwrap()
+    .ok());
+    assert!(!certify(&Claim {
+        w0: &[1e-300],
+        z0: &[0.0],
+        rbar: 1.0,
+        t_final: 0.0,
+        a: &[1.0],
+        b: &[0.0]
+    })
+    .unwrap()
+    .ok());
+}
