@@ -221,6 +221,16 @@ pub fn parse_problem(line: &str) -> Result<ProblemRecord, (Option<Id>, RecordErr
     Ok(ProblemRecord { id, w0, z0, rbar })
 }
 
+/// The control law `r(t) = rbar (a + b t) / |a + b t|` in the input's
+/// coordinates (what `tangent verify` checks).
+#[derive(Debug, Clone, Serialize)]
+pub struct LawRecord {
+    /// Direction at t = 0 (any scale).
+    pub a: Vec<f64>,
+    /// Its rate.
+    pub b: Vec<f64>,
+}
+
 /// A solved line.
 #[derive(Debug, Clone, Serialize)]
 pub struct SolutionRecord {
@@ -232,6 +242,14 @@ pub struct SolutionRecord {
     /// Minimum time (s).
     #[serde(rename = "T")]
     pub t: f64,
+    /// The law, in the input's coordinates.
+    pub law: LawRecord,
+    /// The data, echoed, so that the record can be piped into `tangent verify`.
+    pub w0: Vec<f64>,
+    /// Initial velocity, echoed.
+    pub z0: Vec<f64>,
+    /// Acceleration bound, echoed.
+    pub rbar: f64,
     /// Optimal acceleration at t = 0, in the input's coordinates (norm rbar).
     pub r0: Vec<f64>,
     /// `"rest"`, `"bang_bang"` or `"planar"`.
@@ -244,17 +262,22 @@ pub struct SolutionRecord {
 }
 
 impl SolutionRecord {
-    /// The record of a solution.
-    pub fn new(id: Option<Id>, line: usize, s: &AnySolution) -> Self {
+    /// The record of a solution of `problem`.
+    pub fn new(id: Option<Id>, line: usize, problem: &ProblemRecord, s: &AnySolution) -> Self {
         let (case, iterations) = match s.case() {
             Case::Rest => ("rest", None),
             Case::BangBang(_) => ("bang_bang", None),
             Case::Planar { iterations, .. } => ("planar", Some(iterations)),
         };
+        let (a, b) = s.law_coefficients();
         SolutionRecord {
             id,
             line,
             t: s.t_final(),
+            law: LawRecord { a, b },
+            w0: problem.w0.clone(),
+            z0: problem.z0.clone(),
+            rbar: problem.rbar,
             r0: s.acceleration(0.0),
             case,
             c: s.paper_constants(),
@@ -279,8 +302,96 @@ fn first_bad(fields: &[(&'static str, &[f64])]) -> Option<&'static str> {
 
 impl Finite for SolutionRecord {
     fn non_finite(&self) -> Option<&'static str> {
-        first_bad(&[("T", &[self.t]), ("r0", &self.r0), ("c", &self.c)])
+        first_bad(&[
+            ("T", &[self.t]),
+            ("r0", &self.r0),
+            ("c", &self.c),
+            ("law.a", &self.law.a),
+            ("law.b", &self.law.b),
+        ])
     }
+}
+
+/// One `tangent verify` input line: a problem, a claimed `T` and a law.
+#[derive(Debug, Clone)]
+pub struct ClaimRecord {
+    /// The caller's identifier, echoed back.
+    pub id: Option<Id>,
+    /// Position relative to the goal.
+    pub w0: Vec<f64>,
+    /// Velocity.
+    pub z0: Vec<f64>,
+    /// Acceleration bound.
+    pub rbar: f64,
+    /// Claimed minimum time.
+    pub t: f64,
+    /// The law's `a`.
+    pub a: Vec<f64>,
+    /// The law's `b`.
+    pub b: Vec<f64>,
+}
+
+/// Parses a `tangent verify` line:
+/// `{"w0":[..],"z0":[..],"rbar":r,"T":t,"law":{"a":[..],"b":[..]}}`.
+pub fn parse_claim(line: &str) -> Result<ClaimRecord, (Option<Id>, RecordError)> {
+    let p = parse_problem(line)?;
+    let (fields, _) = object(line).map_err(|e| (p.id.clone(), e))?;
+    let fail = |e| (p.id.clone(), e);
+    let number = |field: &'static str| -> Result<f64, RecordError> {
+        let v = value(&fields, field)?.ok_or(RecordError::MissingField(field))?;
+        v.as_f64().ok_or_else(|| RecordError::InvalidField {
+            field,
+            message: format!("not a number: {v}"),
+        })
+    };
+    let t = number("T").map_err(fail)?;
+    let law = value(&fields, "law")
+        .map_err(fail)?
+        .ok_or((p.id.clone(), RecordError::MissingField("law")))?;
+    let part = |name: &'static str| -> Result<Vec<f64>, RecordError> {
+        let arr =
+            law.get(name)
+                .and_then(Value::as_array)
+                .ok_or_else(|| RecordError::InvalidField {
+                    field: "law",
+                    message: format!("expected {{\"a\": [..], \"b\": [..]}}, no array \"{name}\""),
+                })?;
+        arr.iter()
+            .enumerate()
+            .map(|(i, x)| {
+                x.as_f64().ok_or_else(|| RecordError::InvalidField {
+                    field: "law",
+                    message: format!("{name}[{i}] is not a number: {x}"),
+                })
+            })
+            .collect()
+    };
+    let a = part("a").map_err(fail)?;
+    let b = part("b").map_err(fail)?;
+    Ok(ClaimRecord {
+        id: p.id,
+        w0: p.w0,
+        z0: p.z0,
+        rbar: p.rbar,
+        t,
+        a,
+        b,
+    })
+}
+
+/// A `tangent verify` output line.
+#[derive(Debug, Clone, Serialize)]
+pub struct CertificateRecord {
+    /// The caller's identifier.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub id: Option<Id>,
+    /// The input line's number.
+    pub line: usize,
+    /// Every check holds.
+    pub ok: bool,
+    /// The checks by name: `{"value": .., "limit": .., "ok": ..}` (a value
+    /// that could not be computed is `null`, and its check fails).
+    pub checks: serde_json::Map<String, Value>,
 }
 
 /// The body of an error record.

@@ -410,7 +410,7 @@ fn hostile(rng: &mut SplitMix64, command: &str) -> Vec<u8> {
         _ => String::new(),
     };
     let body = match command {
-        "solve" => {
+        "solve" | "verify" => {
             let n = 1 + pick(rng, 3);
             format!(
                 "{{{id}\"w0\":{},\"z0\":{},\"rbar\":{}}}",
@@ -441,7 +441,12 @@ fn hostile(rng: &mut SplitMix64, command: &str) -> Vec<u8> {
 
 #[test]
 fn a_hundred_thousand_hostile_lines_per_command_keep_the_contract() {
-    for (command, count) in [("solve", 100_000), ("fk", 100_000), ("ik", 100_000)] {
+    for (command, count) in [
+        ("solve", 100_000),
+        ("verify", 100_000),
+        ("fk", 100_000),
+        ("ik", 100_000),
+    ] {
         let mut rng = SplitMix64::new(99);
         let mut input = Vec::new();
         let mut numbers = Vec::new(); // line numbers of the non-blank lines
@@ -466,7 +471,7 @@ fn a_hundred_thousand_hostile_lines_per_command_keep_the_contract() {
         }
         let mut args = vec![command];
         let robot = urdf("ur5e");
-        if command != "solve" {
+        if command == "fk" || command == "ik" {
             args.extend(["--robot", &robot]);
         }
         let clock = std::time::Instant::now();
@@ -508,4 +513,34 @@ fn a_hundred_thousand_hostile_lines_per_command_keep_the_contract() {
             seconds
         );
     }
+}
+
+#[test]
+fn solve_records_pipe_into_verify_and_a_wrong_time_fails() {
+    let problems = "{\"id\":\"paper\",\"w0\":[15,10],\"z0\":[-1,4],\"rbar\":1}\n{\"w0\":[0.4,-0.2,0.1],\"z0\":[0,0.5,0],\"rbar\":2}\n{\"w0\":[1],\"z0\":[0.5],\"rbar\":3}\n";
+    let (code, solved, _) = run(&["solve"], problems.as_bytes());
+    assert_eq!(code, 0);
+    let (code, out, _) = run(&["verify"], solved.as_bytes());
+    assert_eq!(code, 0, "{out}");
+    let r = records(&out);
+    assert_eq!(r.len(), 3);
+    assert_eq!(r[0]["id"], "paper");
+    for rec in &r {
+        assert_eq!(rec["ok"], true, "{rec}");
+        for check in ["end_state", "lower_bound", "upper_bound", "turn"] {
+            assert_eq!(rec["checks"][check]["ok"], true, "{rec}");
+        }
+    }
+    // The paper's example with T one part in 1e8 too long, and a claim
+    // without a law.
+    let first: serde_json::Value = serde_json::from_str(solved.lines().next().unwrap()).unwrap();
+    let mut late = first.clone();
+    late["T"] = (first["T"].as_f64().unwrap() * (1.0 + 1e-8)).into();
+    let input = format!("{late}\n{{\"w0\":[1],\"z0\":[0],\"rbar\":1,\"T\":2}}\n");
+    let (code, out, _) = run(&["verify"], input.as_bytes());
+    let r = records(&out);
+    assert_eq!(code, 1);
+    assert_eq!(r[0]["ok"], false);
+    assert_eq!(r[0]["checks"]["end_state"]["ok"], false);
+    assert_eq!(r[1]["error"]["kind"], "missing_field");
 }

@@ -12,8 +12,9 @@
 //! * Lines are answered in chunks that close at [`CHUNK_LINES`] lines or
 //!   [`CHUNK_BYTES`] bytes, whichever comes first, so memory is bounded by
 //!   bytes, not by line count; a chunk is answered on a fixed thread pool
-//!   (rayon), which falls back to fewer threads, and finally to the calling
-//!   thread, when threads cannot be had.
+//!   (rayon; `--threads`, capped at the number of cores since the work is
+//!   CPU-bound), which falls back to fewer threads, and finally to the
+//!   calling thread, when threads cannot be had.
 //! * When the input is not a regular file (a pipe, a terminal, a socket),
 //!   a chunk also closes as soon as no further input is waiting, and its
 //!   answers are flushed: a co-process that writes one line and waits for
@@ -105,12 +106,22 @@ fn stdin_is_regular_file() -> bool {
     false
 }
 
-/// A pool of up to `threads` workers: fewer when the system refuses
-/// threads, `None` (the calling thread) when it refuses even one.
+/// Stack of a pool thread (the line work recurses little: JSON nesting is
+/// capped at 128 levels by the parser).
+const WORKER_STACK: usize = 512 << 10;
+
+/// A pool of up to `threads` workers, and never more than the cores (the
+/// work is CPU-bound: more threads only cost memory); fewer when the system
+/// refuses threads, `None` (the calling thread) when it refuses even one.
 fn pool(threads: usize) -> Option<rayon::ThreadPool> {
-    let mut n = threads;
-    while n >= 1 {
-        if let Ok(p) = rayon::ThreadPoolBuilder::new().num_threads(n).build() {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut n = threads.min(cores);
+    while n >= 2 {
+        let built = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .stack_size(WORKER_STACK)
+            .build();
+        if let Ok(p) = built {
             return Some(p);
         }
         n /= 2;

@@ -39,6 +39,16 @@ pub enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Check claimed solutions: JSON lines {"w0":[..],"z0":[..],"rbar":r,"T":t,
+    /// "law":{"a":[..],"b":[..]}} in (the records of `tangent solve` are such
+    /// lines), {"ok":..,"checks":{..}} out. Exit status 1 if any line fails.
+    Verify {
+        /// Input file (default: standard input).
+        file: Option<PathBuf>,
+        /// Worker threads (1 to 1024; default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Solve one problem and print its trajectory as JSON lines.
     Trajectory {
         /// Initial position relative to the goal, comma-separated (n = 1..3).
@@ -289,6 +299,7 @@ pub(crate) fn write_file(
 pub fn run(cli: Cli) -> Result<u8, CliError> {
     match cli.command {
         Command::Solve { file, threads } => solve::run(file.as_deref(), threads),
+        Command::Verify { file, threads } => solve::run_verify(file.as_deref(), threads),
         Command::Trajectory { w0, z0, rbar, rate } => trajectory::run(&w0, &z0, rbar, rate),
         Command::Bench { n, seed } => bench::run(n, seed),
         Command::Robot {
