@@ -237,7 +237,8 @@ impl std::ops::SubAssign for D {
     }
 }
 
-fn d(x: f64) -> D {
+/// A double-double number from an f64.
+pub fn d(x: f64) -> D {
     D::from(x)
 }
 
