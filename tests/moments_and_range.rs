@@ -20,16 +20,17 @@ fn closed_form_moments_match_the_reference_over_a_grid_of_p() {
         .map(|k| 10f64.powf(-6.0 + 10.0 * k as f64 / 50.0))
         .collect();
     radii.extend([0.2, 0.24, 0.249, 0.2499, 0.25, 0.2501, 0.251, 0.26, 0.3]);
+    use std::f64::consts::{FRAC_PI_2, PI};
     let angles = [
         0.0,
         0.3,
         1.0,
-        1.5707963267948966,
+        FRAC_PI_2,
         2.0,
         2.8,
-        3.1,
-        3.14,
-        3.1415,
+        PI - 4e-2,
+        PI - 1.6e-3,
+        PI - 9e-5,
         -0.7,
         -2.5,
     ];

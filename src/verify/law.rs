@@ -175,12 +175,14 @@ fn sqrt_slack(v: f64, q: f64, size: f64) -> f64 {
     linear.min(e * v.abs() + 2.0 * (e * size).sqrt())
 }
 
-/// The largest 1-D projection bound (scaled problem, rbar = 1) and its
-/// slack: for every unit `d` in the plane, `T >= T1(d.w, d.z)`.
-fn lower_bound(w: Vector2<f64>, z: Vector2<f64>) -> (f64, f64) {
+/// The direction `phi` of the plane that maximises the 1-D time of the
+/// projected data, and that time (rbar = `rbar`): a coarse scan of 256
+/// directions, then a golden-section refinement. Any value is a valid
+/// lower bound on `T`.
+pub(crate) fn best_projection(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> (f64, f64) {
     let t1 = |phi: f64| {
         let d = Vector2::new(phi.cos(), phi.sin());
-        one_d::solve(d.dot(&w), d.dot(&z)).t_final
+        one_d::solve(d.dot(&w) / rbar, d.dot(&z) / rbar).t_final
     };
     let n = 256;
     let (mut best, mut arg) = (0.0, 0.0);
@@ -203,7 +205,18 @@ fn lower_bound(w: Vector2<f64>, z: Vector2<f64>) -> (f64, f64) {
         }
     }
     let mid = 0.5 * (a + b);
-    let phi = if t1(mid) > best { mid } else { arg };
+    let at_mid = t1(mid);
+    if at_mid > best {
+        (mid, at_mid)
+    } else {
+        (arg, best)
+    }
+}
+
+/// The largest 1-D projection bound (scaled problem, rbar = 1) and its
+/// slack: for every unit `d` in the plane, `T >= T1(d.w, d.z)`.
+fn lower_bound(w: Vector2<f64>, z: Vector2<f64>) -> (f64, f64) {
+    let (phi, bound) = best_projection(w, z, 1.0);
     let d = Vector2::new(phi.cos(), phi.sin());
     let (x, v) = (d.dot(&w), d.dot(&z));
     // Mirrored so that the radicand is v^2 / 2 + x with x + v|v|/2 >= 0.
@@ -212,7 +225,6 @@ fn lower_bound(w: Vector2<f64>, z: Vector2<f64>) -> (f64, f64) {
     } else {
         (x, v)
     };
-    let bound = t1(phi);
     (bound, sqrt_slack(v, v * v / 2.0 + x, v * v / 2.0 + x.abs()))
 }
 

@@ -136,37 +136,7 @@ fn projection_bound(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> (f64, f64) {
         let d = Vector2::new(phi.cos(), phi.sin());
         (d.dot(&w) / rbar, d.dot(&z) / rbar)
     };
-    let t1 = |phi: f64| {
-        let (x, v) = project(phi);
-        one_d::solve(x, v).t_final
-    };
-    let n = 256;
-    let (mut best, mut arg) = (0.0, 0.0);
-    for k in 0..n {
-        let phi = 2.0 * PI * k as f64 / n as f64;
-        let v = t1(phi);
-        if v > best {
-            best = v;
-            arg = phi;
-        }
-    }
-    let h = 2.0 * PI / n as f64;
-    let (mut a, mut b) = (arg - h, arg + h);
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..60 {
-        let (c, d) = (b - g * (b - a), a + g * (b - a));
-        if t1(c) > t1(d) {
-            b = d;
-        } else {
-            a = c;
-        }
-    }
-    let mid = 0.5 * (a + b);
-    let (phi, bound) = if t1(mid) > best {
-        (mid, t1(mid))
-    } else {
-        (arg, best)
-    };
+    let (phi, bound) = law::best_projection(w, z, rbar);
     let (x, v) = project(phi);
     let b1 = one_d::solve(x, v);
     let s = if b1.s1 < b1.t_final {
