@@ -260,3 +260,42 @@ fn bad_requests_are_rejected_with_the_field() {
         assert!(e.to_string().contains(field), "{e}");
     }
 }
+
+#[test]
+fn a_moving_start_and_a_goal_orientation_are_honoured() {
+    let planner = ur5e_planner(Scene::empty());
+    let chain = planner.chain();
+    let pose0 = chain.fk(&UR5E_Q0).unwrap();
+    let start = pose0.translation.vector;
+    let goal = start + Vector3::new(-0.2, 0.1, -0.05);
+    // Moving at 0.2 m/s across the move: rbar from the limits by bisection.
+    let mut moving = MoveRequest::new(UR5E_Q0.to_vec(), goal);
+    moving.v0 = Vector3::new(0.0, 0.0, 0.2);
+    let result = planner.plan(&moving).unwrap();
+    assert_eq!(result.status, PlanStatus::Ok, "{:?}", result.reason);
+    let path = result.path.unwrap();
+    assert!((path.tip[0].velocity - moving.v0).norm() < 1e-12);
+    assert!((path.tip.last().unwrap().position - goal).norm() < 1e-9);
+    // J q' at the first sample is the start velocity: the joints move too.
+    let mut k = chain.kinematics();
+    chain.kinematics_into(path.trajectory.q_at(0), &mut k);
+    let twist = k.twist(path.trajectory.qd_at(0));
+    assert!((twist.fixed_rows::<3>(0) - moving.v0).norm() < 1e-9);
+    // Turned by 0.3 rad about z on the way: the last sample has the goal
+    // orientation, from FK of the joints.
+    let turn = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.3) * pose0.rotation;
+    let mut turning = MoveRequest::new(UR5E_Q0.to_vec(), goal);
+    turning.orientation = tangent::robot::Orientation::Slerp(turn);
+    let result = planner.plan(&turning).unwrap();
+    assert_eq!(result.status, PlanStatus::Ok, "{:?}", result.reason);
+    let path = result.path.unwrap();
+    let end = chain
+        .fk(path.trajectory.q_at(path.trajectory.len() - 1))
+        .unwrap();
+    assert!(
+        end.rotation.angle_to(&turn) < 1e-8,
+        "{}",
+        end.rotation.angle_to(&turn)
+    );
+    assert!((end.translation.vector - goal).norm() < 1e-9);
+}
