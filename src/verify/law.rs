@@ -32,6 +32,20 @@
 //!   [`COLINEAR_ANGLE`] off the line of `w0`) the line `a + b t` must not
 //!   pass through zero on `[0, T]` (the control turns by less than 180
 //!   degrees, strictly); a bang-bang law is optimal only for colinear data.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use tangent::verify::law::{certify, Claim};
+//! let (w0, z0) = (Vector3::new(0.4, -0.2, 0.1), Vector3::new(0.0, 0.5, 0.0));
+//! let sol = tangent::solve(&w0, &z0, 2.0)?;
+//! let (a, b) = sol.law_coefficients();
+//! let claim = Claim { w0: w0.as_slice(), z0: z0.as_slice(), rbar: 2.0, t_final: sol.t_final(), a: a.as_slice(), b: b.as_slice() };
+//! assert!(certify(&claim)?.ok());
+//! // One part in 1e8 too long: the law no longer ends at rest at the goal.
+//! let late = Claim { t_final: sol.t_final() * (1.0 + 1e-8), ..claim };
+//! assert!(!certify(&late)?.get("end_state").unwrap().ok);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use super::quadrature::integrate;
 use crate::solver::one_d;
