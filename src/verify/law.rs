@@ -48,6 +48,7 @@
 //! ```
 
 use super::quadrature::integrate;
+use crate::error::InputError;
 use crate::solver::one_d;
 use crate::tolerances;
 use nalgebra::Vector2;
@@ -77,19 +78,10 @@ pub enum ClaimError {
     /// The vectors do not all have the same length 1 to 3.
     #[error("w0, z0, a and b must have the same length, 1 to 3; got {0:?}")]
     Dimension([usize; 4]),
-    /// A number is NaN or infinite.
-    #[error("{field}[{index}] is not finite: {value}")]
-    NonFinite {
-        /// The field.
-        field: &'static str,
-        /// The component.
-        index: usize,
-        /// The value.
-        value: f64,
-    },
-    /// `rbar` is not positive.
-    #[error("rbar must be positive and finite, got {0}")]
-    InvalidBound(f64),
+    /// A number is NaN or infinite, or `rbar` is not positive (the solver's
+    /// own input errors).
+    #[error(transparent)]
+    Input(#[from] InputError),
     /// `T` is negative.
     #[error("T must be non-negative, got {0}")]
     InvalidTime(f64),
@@ -100,8 +92,9 @@ impl ClaimError {
     pub fn kind(&self) -> &'static str {
         match self {
             ClaimError::Dimension(_) => "dimension_mismatch",
-            ClaimError::NonFinite { .. } => "non_finite",
-            ClaimError::InvalidBound(_) => "invalid_bound",
+            ClaimError::Input(InputError::NonFinite { .. }) => "non_finite",
+            ClaimError::Input(InputError::InvalidBound(_)) => "invalid_bound",
+            ClaimError::Input(_) => "invalid_input",
             ClaimError::InvalidTime(_) => "invalid_time",
         }
     }
@@ -266,15 +259,16 @@ pub fn certify(claim: &Claim<'_>) -> Result<Certificate, ClaimError> {
         ("b", claim.b),
     ] {
         if let Some(index) = v.iter().position(|x| !x.is_finite()) {
-            return Err(ClaimError::NonFinite {
+            return Err(InputError::NonFinite {
                 field,
                 index,
                 value: v[index],
-            });
+            }
+            .into());
         }
     }
     if !(claim.rbar > 0.0 && claim.rbar.is_finite()) {
-        return Err(ClaimError::InvalidBound(claim.rbar));
+        return Err(InputError::InvalidBound(claim.rbar).into());
     }
     let tf = claim.t_final;
     if !(tf >= 0.0 && tf.is_finite()) {
