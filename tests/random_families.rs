@@ -7,26 +7,41 @@ mod common;
 use common::{family, reference_time, FAMILIES};
 use tangent::{plane, solve, verify, Case};
 
-/// Cases per family in the default suite (release mode); the ignored test
-/// below runs 10^7.
-const N: usize = 100_000;
+/// Cases per family in the default suite (release mode, on every core:
+/// about 2.5 minutes on two); the ignored tests below run 10^7.
+const N: usize = 1_000_000;
 /// Cases per family checked against the high-precision reference.
 const N_REFERENCE: usize = 150;
 
 fn run_family(name: &str, n: usize, seed: u64) {
+    use rayon::prelude::*;
     let cases = family(name, n, seed);
+    assert_eq!(cases.len(), n, "{name}: the generator made {} cases", cases.len());
+    // (start error, |H(0)|, control norm error) per case, or the failure.
+    let results: Vec<Result<[f64; 3], String>> = cases
+        .par_iter()
+        .enumerate()
+        .map(|(k, (w0, z0, rbar))| {
+            let s = solve(w0, z0, *rbar).map_err(|e| {
+                format!("{name} case {k}: {e} for w0 = {w0:?}, z0 = {z0:?}, rbar = {rbar}")
+            })?;
+            let v = verify::verify(&s);
+            v.check().map_err(|why| {
+                format!("{name} case {k}: {why}: {v:?}\nw0 = {w0:?}, z0 = {z0:?}, rbar = {rbar}")
+            })?;
+            Ok([v.start_error, v.hamiltonian.abs(), v.control_norm_error])
+        })
+        .collect();
     let mut worst = [0.0f64; 3];
-    for (k, (w0, z0, rbar)) in cases.iter().enumerate() {
-        let s = solve(w0, z0, *rbar).unwrap_or_else(|e| {
-            panic!("{name} case {k}: {e} for w0 = {w0:?}, z0 = {z0:?}, rbar = {rbar}")
-        });
-        let v = verify::verify(&s);
-        if let Err(why) = v.check() {
-            panic!("{name} case {k}: {why}: {v:?}\nw0 = {w0:?}, z0 = {z0:?}, rbar = {rbar}");
+    for r in &results {
+        match r {
+            Ok(x) => {
+                for (w, v) in worst.iter_mut().zip(x) {
+                    *w = w.max(*v);
+                }
+            }
+            Err(why) => panic!("{why}"),
         }
-        worst[0] = worst[0].max(v.start_error);
-        worst[1] = worst[1].max(v.hamiltonian.abs());
-        worst[2] = worst[2].max(v.control_norm_error);
     }
     eprintln!(
         "{name}: {n} cases verified; worst start error {:.1e}, |H(0)| {:.1e}, control norm {:.1e}",
