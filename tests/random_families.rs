@@ -16,7 +16,12 @@ const N_REFERENCE: usize = 150;
 fn run_family(name: &str, n: usize, seed: u64) {
     use rayon::prelude::*;
     let cases = family(name, n, seed);
-    assert_eq!(cases.len(), n, "{name}: the generator made {} cases", cases.len());
+    assert_eq!(
+        cases.len(),
+        n,
+        "{name}: the generator made {} cases",
+        cases.len()
+    );
     // (start error, |H(0)|, control norm error) per case, or the failure.
     let results: Vec<Result<[f64; 3], String>> = cases
         .par_iter()
