@@ -71,7 +71,7 @@ pub struct CollisionModel {
     /// Per chain joint: length of its origin's translation (m).
     offsets: Vec<f64>,
     /// Per chain joint: largest `|q|` within its limits when prismatic
-    /// (infinite when unbounded), 0 when revolute.
+    /// (finite: the loader rejects non-finite limits), 0 when revolute.
     prismatic_reach: Vec<f64>,
     prismatic: Vec<bool>,
     pairs: Vec<(usize, usize)>,
@@ -354,19 +354,14 @@ impl CollisionModel {
 
     /// Upper bound (m) on the distance from joint `j`'s axis to any point of
     /// a body in frame `f > j`: the joint offsets between them, prismatic
-    /// travel included, plus the body's radius about its frame. `reach`
-    /// replaces an unbounded prismatic joint's limits by the largest `|q|`
-    /// the trajectory reaches.
-    #[allow(clippy::needless_range_loop)] // three arrays indexed by joint
-    pub(crate) fn lever(&self, j: usize, f: usize, radius: f64, reach: &[f64]) -> f64 {
-        let mut l = radius + self.offsets[j + 1..f].iter().sum::<f64>();
-        for i in j + 1..f {
-            if self.prismatic[i] {
-                let r = self.prismatic_reach[i];
-                l += if r.is_finite() { r } else { reach[i] };
-            }
-        }
-        l
+    /// travel within the limits included, plus the body's radius about its
+    /// frame.
+    pub(crate) fn lever(&self, j: usize, f: usize, radius: f64) -> f64 {
+        let travel: f64 = (j + 1..f)
+            .filter(|&i| self.prismatic[i])
+            .map(|i| self.prismatic_reach[i])
+            .sum();
+        radius + self.offsets[j + 1..f].iter().sum::<f64>() + travel
     }
 
     /// `true` when chain joint `j` is prismatic.

@@ -324,25 +324,6 @@ impl<'a> HermitePath<'a> {
         total
     }
 
-    /// Largest `|q_j|` the interpolant can reach (samples plus the largest
-    /// interval variation), per joint.
-    fn reach(&self) -> Vec<f64> {
-        let n = self.n;
-        (0..n)
-            .map(|j| {
-                let mut m: f64 = 0.0;
-                let mut v: f64 = 0.0;
-                for i in 0..self.len() {
-                    m = m.max(self.q[i * n + j].abs());
-                    if i + 1 < self.len() {
-                        v = v.max(self.cum[(i + 1) * n + j] - self.cum[i * n + j]);
-                    }
-                }
-                m + v
-            })
-            .collect()
-    }
-
     /// `sum_j coef_j V_j` over `[s, u]` of interval `i`.
     fn bound_within(&self, coef: &[(usize, f64)], i: usize, s: f64, u: f64) -> f64 {
         coef.iter()
@@ -540,17 +521,7 @@ pub fn check_path(
         )));
     }
     let path = HermitePath::new(traj)?;
-    // The travel of unbounded prismatic joints, needed only for the levers.
-    let unbounded = (0..chain.dof()).any(|j| {
-        chain.joints()[j].is_prismatic() && !chain.joints()[j].limits.lower.is_finite()
-            || chain.joints()[j].is_prismatic() && !chain.joints()[j].limits.upper.is_finite()
-    });
-    let reach = if unbounded {
-        path.reach()
-    } else {
-        vec![0.0; chain.dof()]
-    };
-    let groups = groups(model, scene, options.self_collision, &reach);
+    let groups = groups(model, scene, options.self_collision);
     let mut sc = Scratch {
         k: chain.kinematics(),
         q: vec![0.0; chain.dof()],
@@ -654,12 +625,7 @@ pub fn check_path(
 
 /// The advancement groups: every moving body against the scene, then the
 /// self-collision pairs.
-fn groups(
-    model: &CollisionModel,
-    scene: &Scene,
-    self_collision: bool,
-    reach: &[f64],
-) -> Vec<Group> {
+fn groups(model: &CollisionModel, scene: &Scene, self_collision: bool) -> Vec<Group> {
     let bodies = model.bodies();
     let coef = |body: usize, from: usize| -> Vec<(usize, f64)> {
         let b = &bodies[body];
@@ -668,7 +634,7 @@ fn groups(
                 let l = if model.is_prismatic(j) {
                     1.0
                 } else {
-                    model.lever(j, b.frame, b.radius, reach)
+                    model.lever(j, b.frame, b.radius)
                 };
                 (j, l)
             })
@@ -712,8 +678,7 @@ pub fn configuration_clearance(
     k: &Kinematics,
     self_collision: bool,
 ) -> Option<(f64, String, Other)> {
-    let reach = vec![0.0; k.axes.len()];
-    let groups = groups(model, scene, self_collision, &reach);
+    let groups = groups(model, scene, self_collision);
     let mut sc = Scratch {
         k: k.clone(),
         q: Vec::new(),
