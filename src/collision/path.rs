@@ -36,7 +36,6 @@ use crate::robot::motion::JointTrajectory;
 use crate::robot::{Chain, Kinematics};
 use crate::tolerances;
 use parry3d_f64::math::Pose;
-use parry3d_f64::shape::SharedShape;
 
 /// Options of [`check_path`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -429,14 +428,8 @@ fn measure(
     match g.target {
         Target::Scene => {
             let aabb = model.aabb(g.body, &sc.a);
-            let parts: Vec<(&SharedShape, Pose)> = model.bodies()[g.body]
-                .parts
-                .iter()
-                .zip(&sc.a)
-                .map(|(p, pose)| (&p.shape, *pose))
-                .collect();
             scene
-                .closest(&parts, &aabb)
+                .closest(&model.bodies()[g.body].parts, &sc.a, &aabb)
                 .map(|(d, i)| (d, Other::Obstacle(scene.obstacles()[i].name.clone())))
         }
         Target::Body(o) => {

@@ -10,7 +10,7 @@
 
 use super::adapter;
 use super::error::CollisionError;
-use super::model::{shape_depth, shape_distance};
+use super::model::{shape_depth, shape_distance, Part};
 use super::shape::{to_parry, MeshMode};
 use crate::robot::Shape;
 use nalgebra::{Isometry3, Unit, Vector3};
@@ -167,14 +167,15 @@ impl Scene {
         shape_depth(pose, shape, p, s)
     }
 
-    /// The nearest obstacle to a set of shapes (a body's parts at `poses`,
+    /// The nearest obstacle to a robot body (its `parts` at world `poses`,
     /// whose union has bounding box `aabb`) and its exact distance; `None`
     /// for an empty scene.
-    pub fn closest(&self, parts: &[(&SharedShape, Pose)], aabb: &Aabb) -> Option<(f64, usize)> {
+    pub fn closest(&self, parts: &[Part], poses: &[Pose], aabb: &Aabb) -> Option<(f64, usize)> {
         let exact = |i: usize| {
             parts
                 .iter()
-                .map(|(s, p)| self.distance_to(i, p, s))
+                .zip(poses)
+                .map(|(p, pose)| self.distance_to(i, pose, &p.shape))
                 .fold(f64::INFINITY, f64::min)
         };
         let mut best: Option<(f64, usize)> = None;
