@@ -33,6 +33,14 @@ pub const STATE_REFINEMENT_BELOW: f64 = 1e-2;
 /// [`STATE_RESIDUAL`], the verification contract.
 pub const STATE_REFINED: f64 = 8e-12;
 
+/// A costate slope `P = (p1, p2)` is near bang-bang when `p2^2` is below
+/// this times `|P|^2` (the costate line passes within `sqrt` of this of the
+/// origin, relative): there the moments curve sharply in `P`, Newton's last
+/// step is not shortened, and the solve is finished on the state equations
+/// (the shape is steep in the unknowns, whose rounding alone left `T` up to
+/// 160 eps low on data 1e-15 to 6e-12 rad off colinear).
+pub const NEAR_BANG_BANG: f64 = 1e-6;
+
 /// Data whose velocity is within this angle (rad, as `|z0 perp| / |z0|`) of
 /// the line of the position is solved as colinear (the exact 1-D law): the
 /// planar solver's `T` loses up to 1e-14 there (found by

@@ -359,9 +359,14 @@ pub fn solve<const N: usize>(
             };
             let (mut t_final, mut rot) =
                 read(Complex::new(c.a[0], c.a[1]), Complex::new(c.b[0], c.b[1]));
-            // Near the switching surface the shape residual cancels; anywhere
-            // the shape equations failed, the state equations get a try too.
-            if (nrm(g) < tolerances::STATE_REFINEMENT_BELOW || !c.converged) && t_final.is_finite()
+            // Near the switching surface the shape residual cancels, and near
+            // bang-bang the shape is steep in the unknowns, so their rounding
+            // leaves T off by up to 160 eps; anywhere the shape equations
+            // failed, the state equations get a try too.
+            let near_bang_bang =
+                c.p[1] * c.p[1] < tolerances::NEAR_BANG_BANG * (c.p[0] * c.p[0] + c.p[1] * c.p[1]);
+            if (nrm(g) < tolerances::STATE_REFINEMENT_BELOW || !c.converged || near_bang_bang)
+                && t_final.is_finite()
             {
                 // More iterations when the shape equations did not converge.
                 let iterations = if c.converged { 4 } else { 40 };

@@ -230,7 +230,8 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
         };
         // Near bang-bang (the costate line passing close to the origin) the
         // moments curve sharply in P, so the first-order correction is not enough.
-        let regular = ev.p[1] * ev.p[1] > 1e-6 * (ev.p[0] * ev.p[0] + ev.p[1] * ev.p[1]);
+        let regular = ev.p[1] * ev.p[1]
+            > tolerances::NEAR_BANG_BANG * (ev.p[0] * ev.p[0] + ev.p[1] * ev.p[1]);
         if rn < tolerances::NEWTON_FINAL_STEP
             && regular
             && gd_norm > 1e-3
