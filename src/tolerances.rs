@@ -52,37 +52,16 @@ pub const COLINEAR_DATA: f64 = 1e-15;
 /// `SolveStatus::NotConverged`.
 pub const MAX_NEWTON_ITERATIONS: usize = 60;
 
-/// Contract checked by [`crate::verify`]: the final state of the closed-form
-/// trajectory, `|w(T)| / (rbar T^2) + |z(T)| / (rbar T)` and likewise the
-/// reconstructed initial state against the data, relative to the move's scale.
+/// Contract checked by [`crate::verify`] and [`crate::verify::law::certify`]:
+/// the final state of the law integrated forward from the data,
+/// `|w(T)| / (rbar T^2) + |z(T)| / (rbar T)`, and likewise the closed-form
+/// trajectory against the data at `t = 0` and against the forward
+/// integration at `T/2`, relative to the move's scale.
 pub const STATE_RESIDUAL: f64 = 1e-11;
 
 /// Contract checked by [`crate::verify`]: `| |r(t)| - rbar | / rbar` at every
 /// sampled instant (the control has unit direction by construction).
 pub const CONTROL_NORM: f64 = 1e-12;
-
-/// Contract checked by [`crate::verify`]: the Hamiltonian `H(0)` and the
-/// transversality condition `1 - rbar |h(T)|` (paper eq. (17)), relative to
-/// the size of the costate terms they are differences of
-/// ([`crate::verify::Verification::hamiltonian_scale`]).
-pub const TRANSVERSALITY: f64 = 1e-9;
-
-/// Contract checked by [`crate::verify`]: slack allowed on the lower and upper
-/// bounds of `T`, relative to `T`.
-pub const TIME_BOUND_SLACK: f64 = 1e-12;
-
-/// Contract checked by [`crate::verify`]: a solution is exact for data
-/// perturbed by its backward error `e` (the `start_error`); near the 1-D
-/// switching surface `T` is only Hoelder-1/2 in the data, so it may then
-/// differ from the exact `T` by `e` times the relative condition number
-/// ([`crate::verify::Verification::conditioning`]). The slack on the bounds
-/// of `T` grows by this many times `(e + eps) * conditioning`.
-pub const CONDITIONING_FACTOR: f64 = 4.0;
-
-/// Contract checked by [`crate::verify`]: the total turn of the control
-/// direction must be below `pi` by at least this (radians). Zero admits the
-/// bang-bang limit, which turns by exactly `pi`.
-pub const TURN_SLACK: f64 = 0.0;
 
 /// A planar solve has converged when its shape residual is below
 /// [`SHAPE_RESIDUAL`] or below this multiple of the residual's rounding level
@@ -148,3 +127,30 @@ pub const MAX_ADVANCE_STEPS: usize = 1_000_000;
 /// bounds computed from the data (64 eps; the bounds' own rounding is added
 /// from their computation).
 pub const CLAIMED_TIME_ROUNDING: f64 = 64.0 * f64::EPSILON;
+
+/// Contract checked by [`crate::verify::law::certify`]: angle (rad)
+/// between `z0` and the line of `w0` below which the data is treated as
+/// colinear by the `turn` check (closer than that, the optimal law's
+/// closest approach to zero is at rounding level and its turn is pi within
+/// rounding).
+pub const COLINEAR_ANGLE: f64 = 1e-10;
+
+// ---- Robot model ([`crate::robot::ur`], [`crate::robot::workspace`]) ----
+
+/// Agreement required between the chain and the DH model (m and rotation
+/// matrix entries) for [`crate::robot::ur::UrArm::from_chain`], and for a
+/// returned solution to reach its target.
+pub const UR_MATCH: f64 = 1e-9;
+
+/// Distance (m) from the plane within which a point counts as in a planar
+/// workspace.
+pub const PLANE_TOLERANCE: f64 = 1e-9;
+
+/// A workspace is planar when the samples' smallest spread is below this
+/// fraction of the largest (rounding level of FK).
+pub const PLANAR_SPREAD: f64 = 1e-9;
+
+// ---- Files ([`crate::format`]) ----
+
+/// How far a quaternion's norm in a scene or plan file may be from 1.
+pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;

@@ -237,9 +237,9 @@ fn regression_switching_surface_refinement_floor() {
 }
 
 /// Fourth case of the 1e7-case run: |P| ~ 1e7 (the control turns in the last
-/// 1e-7 of the move), where eq. (17) is a difference of costate terms of 1e7.
+/// 1e-7 of the move), which the forward quadrature must resolve.
 #[test]
-fn regression_transversality_with_a_large_costate() {
+fn regression_a_large_costate() {
     let w = Vector3::new(-1.6242425826792244, -0.5902311150253797, 0.6184116228769819);
     let z = Vector3::new(2.0765243569830436, 0.7545882579195208, -0.7906131376583005);
     let s = solve(&w, &z, 1.5).unwrap();

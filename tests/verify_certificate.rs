@@ -166,3 +166,58 @@ fn malformed_claims_are_errors() {
     .unwrap()
     .ok());
 }
+
+/// The same mutations through `verify::verify`: a solution whose `T`, law
+/// direction or slope is changed by 1e-8 of its scale fails
+/// `Verification::check`, and the solution itself passes.
+#[test]
+fn verify_rejects_the_mutated_solutions() {
+    use nalgebra::Vector2;
+    use tangent::verify::verify;
+    for (f, name) in FAMILIES.iter().enumerate() {
+        let mut checked = 0;
+        for (k, (w0, z0, rbar)) in family(name, 500, 8000 + f as u64).iter().enumerate() {
+            let s = solve(w0, z0, *rbar).unwrap();
+            let tf = s.t_final();
+            if !matches!(s.case, Case::Planar { .. }) {
+                continue;
+            }
+            assert!(
+                verify(&s).check().is_ok(),
+                "{name} case {k}: {:?}",
+                verify(&s)
+            );
+            let law = s.law;
+            // In plane coordinates: a = e + p T, b = -p.
+            let a = law.e + law.p * tf;
+            let scale = a.norm() + law.p.norm() * tf;
+            let across = Vector2::new(-a.y, a.x) / a.norm() * (PERTURBATION * scale);
+            let mut mutants = Vec::new();
+            let mut m = s;
+            m.law.t_final = tf * (1.0 + PERTURBATION);
+            mutants.push(("T up", m));
+            let mut m = s;
+            m.law.t_final = tf * (1.0 - PERTURBATION);
+            mutants.push(("T down", m));
+            let mut m = s;
+            m.law.e += across;
+            mutants.push(("direction", m));
+            let mut m = s;
+            m.law.p -= across / tf;
+            m.law.e += across;
+            mutants.push(("slope", m));
+            for (what, m) in mutants {
+                assert!(
+                    verify(&m).check().is_err(),
+                    "{name} case {k}: the {what} mutation passes verify: {:?}",
+                    verify(&m)
+                );
+            }
+            checked += 1;
+        }
+        println!("{name}: {checked} planar solutions verified, 4 mutations each rejected");
+        if *name != "colinear" {
+            assert!(checked >= 400, "{name}: only {checked} planar cases");
+        }
+    }
+}

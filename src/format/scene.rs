@@ -29,8 +29,8 @@ use nalgebra::{Isometry3, Quaternion, Translation3, Unit, UnitQuaternion, Vector
 use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
 
-/// How far a quaternion's norm may be from 1.
-pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+/// Re-exported from [`crate::tolerances`].
+pub use crate::tolerances::QUATERNION_NORM_TOLERANCE;
 
 /// Reads a scene file and prepares it.
 pub fn read_scene(path: &Path, mesh_mode: MeshMode) -> Result<Scene, FileError> {

@@ -107,10 +107,8 @@ pub struct UrArm {
     pub base: IsometryMatrix3<f64>,
 }
 
-/// Agreement required between the chain and the DH model (m and rotation
-/// matrix entries) for [`UrArm::from_chain`], and for a returned solution
-/// to reach its target.
-pub const UR_MATCH: f64 = 1e-9;
+/// Re-exported from [`crate::tolerances`].
+pub use crate::tolerances::UR_MATCH;
 
 impl UrArm {
     /// Recognises `chain` (six joints, tip at the flange) as an arm with DH

@@ -123,9 +123,7 @@ impl Grid {
     }
 }
 
-/// A plane is detected when the samples' smallest spread is below this
-/// fraction of the largest (rounding level of FK).
-const PLANAR_SPREAD: f64 = 1e-9;
+use crate::tolerances::PLANAR_SPREAD;
 
 /// Most joint-space samples an estimate takes (each holds a 24-byte tip
 /// position: 240 MB at the most).
@@ -314,9 +312,8 @@ impl Workspace {
     }
 }
 
-/// Distance (m) from the plane within which a point counts as in a planar
-/// workspace.
-pub const PLANE_TOLERANCE: f64 = 1e-9;
+/// Re-exported from [`crate::tolerances`].
+pub use crate::tolerances::PLANE_TOLERANCE;
 
 /// The corners of the bounding box of `points`.
 fn bounds(points: &[Vector3<f64>]) -> (Vector3<f64>, Vector3<f64>) {

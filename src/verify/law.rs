@@ -145,9 +145,8 @@ fn norm(x: &[f64]) -> f64 {
     m * x.iter().map(|v| (v / m).powi(2)).sum::<f64>().sqrt()
 }
 
-/// Angle (rad) between `z0` and the line of `w0` below which the data is
-/// treated as colinear by the `turn` check.
-pub const COLINEAR_ANGLE: f64 = 1e-10;
+/// Re-exported from [`crate::tolerances`].
+pub use crate::tolerances::COLINEAR_ANGLE;
 
 /// The data in plane coordinates of its own (Gram-Schmidt on `w0`, `z0`).
 fn planar(w0: &[f64], z0: &[f64]) -> (Vector2<f64>, Vector2<f64>, bool) {
@@ -348,23 +347,35 @@ fn turn(a: &[f64], b: &[f64], tf: f64) -> f64 {
 /// from the data (exactly zero data for `T = 0`); infinite when the
 /// quadrature does not converge.
 fn end_state(claim: &Claim<'_>) -> f64 {
-    let (tf, rbar, n) = (claim.t_final, claim.rbar, claim.w0.len());
-    if tf == 0.0 {
+    if claim.t_final == 0.0 {
         let rest = claim.w0.iter().chain(claim.z0).all(|&v| v == 0.0);
         return if rest { 0.0 } else { f64::INFINITY };
     }
+    match forward_state(claim, claim.t_final) {
+        Some((w, z)) => norm(&w) + norm(&z),
+        None => f64::INFINITY,
+    }
+}
+
+/// The state at `t` in `[0, T]` (`T > 0`) of the claimed law integrated
+/// forward from the data by adaptive Gauss-Kronrod quadrature in
+/// compensated sums, in the dimensionless form `(w(t) / (rbar T^2), z(t) /
+/// (rbar T))` (length n each); `None` when the quadrature does not
+/// converge. Shares no code with the solver.
+pub fn forward_state(claim: &Claim<'_>, t: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let (tf, rbar, n) = (claim.t_final, claim.rbar, claim.w0.len());
     let (a, b) = (claim.a, claim.b);
     let (na, nb) = (norm(a), norm(b));
-    // Dimensionless integrands: u(t) / T and (1 - t/T) u(t) / T, so that
-    // z(T) / (rbar T) = z0 / (rbar T) + I1 and
-    // w(T) / (rbar T^2) = w0 / (rbar T^2) + z0 / (rbar T) + I2. The
-    // direction of a + b t carries the rounding of that sum, eps (|a| +
-    // |b| t) / |a + b t| (large where a large costate nearly cancels): the
+    // Dimensionless integrands u(s) / T and (t - s)/T u(s) / T, so that
+    // z(t) / (rbar T) = z0 / (rbar T) + I1 and
+    // w(t) / (rbar T^2) = w0 / (rbar T^2) + z0 t / (rbar T^2) + I2. The
+    // direction of a + b s carries the rounding of that sum, eps (|a| +
+    // |b| s) / |a + b s| (large where a large costate nearly cancels): the
     // claim's own precision, reported to the quadrature.
-    let f = |t: f64| {
+    let f = |s: f64| {
         let mut v = [0.0; 3];
         for i in 0..n {
-            v[i] = a[i] + b[i] * t;
+            v[i] = a[i] + b[i] * s;
         }
         let m = norm(&v[..n]);
         let mut out = [0.0; 6];
@@ -374,33 +385,32 @@ fn end_state(claim: &Claim<'_>) -> f64 {
         for i in 0..n {
             let u = v[i] / m / tf;
             out[i] = u;
-            out[3 + i] = (1.0 - t / tf) * u;
+            out[3 + i] = ((t - s) / tf) * u;
         }
-        (out, 2.0 * f64::EPSILON * (na + nb * t) / m / tf)
+        (out, 2.0 * f64::EPSILON * (na + nb * s) / m / tf)
     };
     let bb = dot(b, b);
     let mut breaks = Vec::new();
     if bb > 0.0 {
         let s = -dot(a, b) / bb;
-        if s > 0.0 && s < tf {
+        if s > 0.0 && s < t {
             breaks.push(s);
         }
     }
-    let q = integrate(f, 0.0, tf, &breaks, 1e-15, 60);
+    let q = integrate(f, 0.0, t, &breaks, 1e-15, 60);
     if !q.converged {
-        return f64::INFINITY;
+        return None;
     }
-    let mut dz = 0.0;
-    let mut dw = 0.0;
+    let mut w = vec![0.0; n];
+    let mut z = vec![0.0; n];
     for i in 0..n {
         let zs = claim.z0[i] / (rbar * tf);
-        let z_end = zs + q.value[i];
-        let mut w_end = super::quadrature::Sum::default();
-        w_end.add(claim.w0[i] / (rbar * tf * tf));
-        w_end.add(zs);
-        w_end.add(q.value[3 + i]);
-        dz += z_end * z_end;
-        dw += w_end.value() * w_end.value();
+        z[i] = zs + q.value[i];
+        let mut w_t = super::quadrature::Sum::default();
+        w_t.add(claim.w0[i] / (rbar * tf * tf));
+        w_t.add(zs * (t / tf));
+        w_t.add(q.value[3 + i]);
+        w[i] = w_t.value();
     }
-    dw.sqrt() + dz.sqrt()
+    Some((w, z))
 }

@@ -269,37 +269,39 @@ thread_local! {
     static RULE: Vec<(D, D)> = gauss_legendre(32);
 }
 
-/// `A = Int_0^1 u`, `B = Int_0^1 (1 - s) u`, `u = (1 + P s) / |1 + P s|`, in
-/// double-double, on panels graded geometrically about the point where the
-/// control turns fastest.
-pub fn reference_moments(p: [D; 2]) -> ([D; 2], [D; 2]) {
-    let (p1, p2) = (p[0].hi(), p[1].hi());
-    let c = p1 * p1 + p2 * p2;
-    let mut cuts = vec![0.0, 0.25, 0.5, 0.75, 1.0];
-    if c > 0.0 {
-        let sc = -p1 / c;
-        let hw = (p2.abs() / c).max(1e-300);
+/// The moments and their derivatives, in double-double, on panels graded
+/// geometrically about the point where the control turns fastest.
+fn moments_with_derivatives(p: [D; 2]) -> Moments {
+    let c = p[0] * p[0] + p[1] * p[1];
+    let mut cuts: Vec<D> = [0.0, 0.25, 0.5, 0.75, 1.0].map(d).to_vec();
+    if c.hi() > 0.0 {
+        // The turn's centre in double-double: near bang-bang its half-width
+        // |p2| / c is far below the rounding of an f64 centre.
+        let sc = -p[0] / c;
+        let hw = (p[1].hi().abs() / c.hi()).max(1e-300);
         cuts.push(sc);
         for k in 0..1100 {
             let h = hw * 2f64.powi(k);
             if h > 2.0 {
                 break;
             }
-            cuts.push(sc + h);
-            cuts.push(sc - h);
+            cuts.push(sc + d(h));
+            cuts.push(sc - d(h));
         }
     }
-    let mut cuts: Vec<f64> = cuts
+    let mut cuts: Vec<D> = cuts
         .into_iter()
-        .filter(|s| (0.0..=1.0).contains(s))
+        .filter(|s| (s.hi(), s.lo) >= (0.0, 0.0) && (s.hi(), s.lo) <= (1.0, 0.0))
         .collect();
-    cuts.sort_by(f64::total_cmp);
+    cuts.sort_by(|x, y| x.hi().total_cmp(&y.hi()).then(x.lo.total_cmp(&y.lo)));
     cuts.dedup();
     let mut a = [d(0.0), d(0.0)];
     let mut b = [d(0.0), d(0.0)];
+    let mut da = [[d(0.0); 2]; 2];
+    let mut db = [[d(0.0); 2]; 2];
     RULE.with(|rule| {
         for win in cuts.windows(2) {
-            let (lo, hi) = (d(win[0]), d(win[1]));
+            let (lo, hi) = (win[0], win[1]);
             let half = (hi - lo) / 2.0;
             let mid = (hi + lo) / 2.0;
             for (x, w) in rule {
@@ -313,24 +315,75 @@ pub fn reference_moments(p: [D; 2]) -> ([D; 2], [D; 2]) {
                 let wb = ww * (d(1.0) - s);
                 b[0] += wb * v0;
                 b[1] += wb * v1;
+                // du/dP_j = s (I - u u^T) e_j / n, and I - u u^T = u' u'^T
+                // with u' = (-v1, v0) / n.
+                let up = [-v1 / n, v0 / n];
+                for i in 0..2 {
+                    for j in 0..2 {
+                        let m = ww * s * up[i] * up[j];
+                        da[i][j] += m;
+                        db[i][j] += m * (d(1.0) - s);
+                    }
+                }
             }
         }
     });
-    (a, b)
+    Moments { a, b, da, db }
+}
+
+/// `A`, `B` and their derivatives `dA/dP`, `dB/dP` (`[i][j] = d out_i / d P_j`).
+struct Moments {
+    a: [D; 2],
+    b: [D; 2],
+    da: [[D; 2]; 2],
+    db: [[D; 2]; 2],
+}
+
+/// `A = Int_0^1 u`, `B = Int_0^1 (1 - s) u`, `u = (1 + P s) / |1 + P s|`, in
+/// double-double, on panels graded geometrically about the point where the
+/// control turns fastest.
+pub fn reference_moments(p: [D; 2]) -> ([D; 2], [D; 2]) {
+    let m = moments_with_derivatives(p);
+    (m.a, m.b)
 }
 
 /// Residual of the state equations in unknowns `(v, P)`, `v = T R` (complex):
-/// `z + v A(P) = 0`, `w - |v| v B(P) = 0` (scaled problem, rbar = 1).
-fn state_residual(u: &[D; 4], w: [D; 2], z: [D; 2]) -> [D; 4] {
-    let (a, b) = reference_moments([u[2], u[3]]);
+/// `z + v A(P) = 0`, `w - |v| v B(P) = 0` (scaled problem, rbar = 1), and
+/// its Jacobian in closed form from the moments' derivatives (differences
+/// could not resolve the near-null direction at the switching surface).
+fn state_residual_and_jacobian(u: &[D; 4], w: [D; 2], z: [D; 2]) -> ([D; 4], [[D; 4]; 4]) {
+    let m = moments_with_derivatives([u[2], u[3]]);
+    let (a, b) = (m.a, m.b);
     let (v0, v1) = (u[0], u[1]);
     let t = (v0 * v0 + v1 * v1).sqrt();
-    [
+    let vb = [v0 * b[0] - v1 * b[1], v0 * b[1] + v1 * b[0]];
+    let r = [
         z[0] + v0 * a[0] - v1 * a[1],
         z[1] + v0 * a[1] + v1 * a[0],
-        w[0] - t * (v0 * b[0] - v1 * b[1]),
-        w[1] - t * (v0 * b[1] + v1 * b[0]),
-    ]
+        w[0] - t * vb[0],
+        w[1] - t * vb[1],
+    ];
+    let mut jac = [[d(0.0); 4]; 4];
+    // d/dv0, d/dv1: f1 = v A (complex product); f2 = -|v| v B.
+    jac[0][0] = a[0];
+    jac[1][0] = a[1];
+    jac[0][1] = -a[1];
+    jac[1][1] = a[0];
+    for (k, (dv0, dv1)) in [(d(1.0), d(0.0)), (d(0.0), d(1.0))].into_iter().enumerate() {
+        let dt = (v0 * dv0 + v1 * dv1) / t;
+        let dvb = [dv0 * b[0] - dv1 * b[1], dv0 * b[1] + dv1 * b[0]];
+        jac[2][k] = -(dt * vb[0] + t * dvb[0]);
+        jac[3][k] = -(dt * vb[1] + t * dvb[1]);
+    }
+    for j in 0..2 {
+        let (dax, day) = (m.da[0][j], m.da[1][j]);
+        let (dbx, dby) = (m.db[0][j], m.db[1][j]);
+        jac[0][2 + j] = v0 * dax - v1 * day;
+        jac[1][2 + j] = v0 * day + v1 * dax;
+        jac[2][2 + j] = -(t * (v0 * dbx - v1 * dby));
+        jac[3][2 + j] = -(t * (v0 * dby + v1 * dbx));
+    }
+    (r, jac)
 }
 
 fn solve4(mut m: [[D; 4]; 4], mut r: [D; 4]) -> [D; 4] {
@@ -361,34 +414,213 @@ fn solve4(mut m: [[D; 4]; 4], mut r: [D; 4]) -> [D; 4] {
     x
 }
 
-/// High-precision minimum time for planar data (already scaled to rbar = 1):
-/// Newton in double-double on the state equations, started from the fast
-/// solver's `T`, rotation and `P`. Returns `(T, final residual)`.
-pub fn reference_time(w: [f64; 2], z: [f64; 2], t: f64, rot: [f64; 2], p: [f64; 2]) -> (f64, f64) {
-    let (wd, zd) = ([d(w[0]), d(w[1])], [d(z[0]), d(z[1])]);
-    let mut u = [d(t * rot[0]), d(t * rot[1]), d(p[0]), d(p[1])];
-    let scale = z[0].hypot(z[1]).max(w[0].hypot(w[1]));
-    let mut res = f64::INFINITY;
-    for _ in 0..10 {
-        let r = state_residual(&u, wd, zd);
-        res = r.iter().map(|x| x.hi().abs()).fold(0.0, f64::max) / scale;
-        if res < 1e-28 {
+/// `P` from the grid's unknowns `(xi, eta)`: `log(1 + P) = xi + i y`,
+/// `y = 4 atan(exp(eta))` (eta = 0 is bang-bang, large eta the set that
+/// collapses onto the switching surface).
+fn p_of(x: [f64; 2]) -> [f64; 2] {
+    let y = 4.0 * x[1].exp().atan();
+    let r = x[0].exp();
+    [r * y.cos() - 1.0, r * y.sin()]
+}
+
+/// A point of the coarse grid: the exact solution of the unit problem
+/// `w = (1, 0)`, `z = J` whose control has slope `P`: unknowns `(v, P)`
+/// (`v = T R`), its `J`, and `(ln|G|, kappa)` of `G = J + sqrt 2`.
+type GridPoint = ([D; 4], [f64; 2], [f64; 2]);
+
+/// `sqrt 2` in double-double.
+fn sqrt2() -> D {
+    D {
+        hi: std::f64::consts::SQRT_2,
+        lo: -9.667_293_313_452_913e-17,
+    }
+}
+
+/// `(ln|G|, kappa = Re G / |G|^2)` of `G = J + sqrt 2`, `J` in double-double.
+/// Near the switching surface (`G -> 0`) `arg G` tends to `pi/2` wherever
+/// along the set that collapses there the control lies; `kappa` tells where.
+fn surface_coordinates(j: [D; 2]) -> [f64; 2] {
+    let g = [j[0] + sqrt2(), j[1]];
+    let n2 = g[0] * g[0] + g[1] * g[1];
+    [0.5 * n2.hi().ln(), (g[0] / n2).hi()]
+}
+
+/// `J` in double-double with the given `(ln|G|, kappa)` and `Im G >= 0`.
+fn from_surface_coordinates(c: [f64; 2]) -> [D; 2] {
+    let ng = d(c[0].exp());
+    let re = d(c[1]) * ng * ng;
+    let im = (ng * ng - re * re).sqrt();
+    [re - sqrt2(), im]
+}
+
+/// Data closer than this to the switching surface (`|G|`) are reached
+/// along a line in `(ln|G|, kappa)`, farther data along a line in `J`.
+const NEAR_SURFACE: f64 = 1e-2;
+
+/// The coarse grid over `xi in [-30, 15]`, `eta in [0, 35]`, steps of 1/2
+/// (the region of the optimal controls of every family), computed once.
+/// From the model's data at `T = 1`, `R = 1` (`w = B`, `z = -A`), scaled
+/// by `k = |B|^(-1/2)` and turned by `conj(B) / |B|` onto `w = (1, 0)`.
+fn grid() -> &'static [GridPoint] {
+    use rayon::prelude::*;
+    static GRID: std::sync::OnceLock<Vec<GridPoint>> = std::sync::OnceLock::new();
+    GRID.get_or_init(|| {
+        let points: Vec<[f64; 2]> = (0..=90)
+            .flat_map(|i| (0..=70).map(move |j| [-30.0 + 0.5 * i as f64, 0.5 * j as f64]))
+            .collect();
+        points
+            .par_iter()
+            .filter_map(|&x| {
+                let p = p_of(x);
+                let (a, b) = reference_moments([d(p[0]), d(p[1])]);
+                let nb = (b[0] * b[0] + b[1] * b[1]).sqrt();
+                let k = d(1.0) / nb.sqrt();
+                // R = conj(B) / |B|, v = k R; z = -k R A.
+                let r = [b[0] / nb, -b[1] / nb];
+                let zd = [
+                    -(k * (r[0] * a[0] - r[1] * a[1])),
+                    -(k * (r[0] * a[1] + r[1] * a[0])),
+                ];
+                let z = [zd[0].hi(), zd[1].hi()];
+                let u = [k * r[0], k * r[1], d(p[0]), d(p[1])];
+                let c = surface_coordinates(zd);
+                (z.iter().chain(&c).all(|v| v.is_finite()) && z[1] >= 0.0).then_some((u, z, c))
+            })
+            .collect()
+    })
+}
+
+/// Damped Newton in double-double on the state equations from `u`
+/// (closed-form Jacobian, the step halved until the residual falls): `u`
+/// and the residual (relative to the data's scale) after the last step.
+fn state_newton(mut u: [D; 4], w: [D; 2], z: [D; 2], tol: f64) -> ([D; 4], f64) {
+    let scale = z[0].hi().hypot(z[1].hi()).max(w[0].hi().hypot(w[1].hi()));
+    let size = |r: &[D; 4]| r.iter().map(|x| x.hi().abs()).fold(0.0, f64::max) / scale;
+    let (mut r, mut jac) = state_residual_and_jacobian(&u, w, z);
+    for _ in 0..40 {
+        // (NaN stops too.)
+        if size(&r).partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
             break;
         }
-        let mut jac = [[d(0.0); 4]; 4];
-        for j in 0..4 {
-            let h = 1e-13 * (1.0 + u[j].hi().abs());
-            let mut up = u;
-            up[j] += d(h);
-            let rp = state_residual(&up, wd, zd);
-            for i in 0..4 {
-                jac[i][j] = (rp[i] - r[i]) / h;
-            }
-        }
         let step = solve4(jac, [-r[0], -r[1], -r[2], -r[3]]);
-        for j in 0..4 {
-            u[j] += step[j];
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..20 {
+            let mut trial = u;
+            for j in 0..4 {
+                trial[j] += step[j] * lambda;
+            }
+            let (rt, jt) = state_residual_and_jacobian(&trial, w, z);
+            if size(&rt) < size(&r) {
+                (u, r, jac, accepted) = (trial, rt, jt, true);
+                break;
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            break;
         }
     }
+    (u, size(&r))
+}
+
+/// The unit problem's solution at `J = jd`, continued from a grid point's
+/// (`u` at `start`, whose surface coordinates are `start_c`) along a line in
+/// `J`, or in `(ln|G|, kappa)` when the data is `near` the switching surface;
+/// `None` when a step cannot be taken even at 1/1024 of the way.
+fn continuation(
+    mut u: [D; 4],
+    start: [f64; 2],
+    start_c: [f64; 2],
+    jd: [D; 2],
+    target: [f64; 2],
+    near: bool,
+) -> Option<[D; 4]> {
+    let j = [jd[0].hi(), jd[1].hi()];
+    let at = |lambda: f64| -> [D; 2] {
+        if near {
+            from_surface_coordinates([
+                start_c[0] + lambda * (target[0] - start_c[0]),
+                start_c[1] + lambda * (target[1] - start_c[1]),
+            ])
+        } else {
+            [
+                d(start[0]) + (d(j[0]) - d(start[0])) * lambda,
+                d(start[1]) + (d(j[1]) - d(start[1])) * lambda,
+            ]
+        }
+    };
+    let unit_w = [d(1.0), d(0.0)];
+    let (mut lambda, mut step) = (0.0f64, 0.25f64);
+    while lambda < 1.0 {
+        let next = (lambda + step).min(1.0);
+        let zn = if next == 1.0 { jd } else { at(next) };
+        let (un, rn) = state_newton(u, unit_w, zn, 1e-20);
+        if rn <= 1e-20 {
+            (u, lambda) = (un, next);
+            step = (2.0 * step).min(0.5);
+        } else {
+            step *= 0.5;
+            if step < 1.0 / 1024.0 {
+                return None;
+            }
+        }
+    }
+    Some(u)
+}
+
+/// High-precision minimum time for planar data (already scaled to rbar = 1,
+/// `w = (wx, 0)` with `wx > 0`), from the data alone: the grid point
+/// nearest the data's shape, a continuation of the unit problem from that
+/// shape to the data's ([`continuation`]), then Newton on the data itself.
+/// Returns `(T, residual after the final step)`, the residual relative to
+/// the data's scale, or `None` where the continuation cannot reach the data
+/// (most data within 1e-2 of the switching surface, and near-colinear data
+/// whose shape is far from every grid point's).
+pub fn reference_time(w: [f64; 2], z: [f64; 2]) -> Option<(f64, f64)> {
+    let (wd, zd) = ([d(w[0]), d(w[1])], [d(z[0]), d(z[1])]);
+    // The data's J = z conj(w) / |w|^(3/2) = z / sqrt(wx).
+    let sw = wd[0].sqrt();
+    let jd = [zd[0] / sw, zd[1] / sw];
+    let j = [jd[0].hi(), jd[1].hi()];
+    let target = surface_coordinates(jd);
+    let near = target[0] < NEAR_SURFACE.ln();
+    let distance = |p: &GridPoint| {
+        if near {
+            (p.2[0] - target[0]).abs() + (p.2[1] - target[1]).abs() / (1.0 + target[1].abs())
+        } else {
+            (p.1[0] - j[0]).hypot(p.1[1] - j[1])
+        }
+    };
+    // (More starts, the next nearest grid points, reach no further.)
+    let &(u, start, start_c) = grid()
+        .iter()
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .expect("the grid is not empty");
+    let u = continuation(u, start, start_c, jd, target, near)?;
+    // Scale the unit solution to the data (T scales with sqrt(wx)) and
+    // finish on the data itself.
+    let u = [u[0] * sw, u[1] * sw, u[2], u[3]];
+    Some(finish(u, wd, zd))
+}
+
+/// Newton in double-double on the data's state equations from `u`:
+/// `(T, residual after the final step)`.
+fn finish(u: [D; 4], w: [D; 2], z: [D; 2]) -> (f64, f64) {
+    let (u, res) = state_newton(u, w, z, 1e-29);
     ((u[0] * u[0] + u[1] * u[1]).sqrt().hi(), res)
+}
+
+/// The same Newton started from a given solution `(T, rotation, P)`: the
+/// accuracy of a root found, not whether it is the right one (for the data
+/// [`reference_time`] cannot reach from its own start).
+pub fn reference_time_from(
+    w: [f64; 2],
+    z: [f64; 2],
+    t: f64,
+    rot: [f64; 2],
+    p: [f64; 2],
+) -> (f64, f64) {
+    let u = [d(t * rot[0]), d(t * rot[1]), d(p[0]), d(p[1])];
+    finish(u, [d(w[0]), d(w[1])], [d(z[0]), d(z[1])])
 }
