@@ -333,5 +333,7 @@ fn robot_info_reports_the_chain_and_a_certified_workspace() {
     let ball = &v["workspace"]["inner_ball"];
     assert!(ball["radius"].as_f64().unwrap() > 0.3);
     assert_eq!(ball["plane_normal"][2].as_f64().unwrap().abs(), 1.0);
-    assert_eq!(ball["certified_points"], 256);
+    // 256 random points, the point nearest the first joint's axis, and the
+    // 24 of the 26 surface probes that are not along the plane's normal.
+    assert_eq!(ball["certified_points"], 256 + 1 + 24);
 }

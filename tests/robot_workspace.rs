@@ -48,6 +48,23 @@ fn inner_points_are_reachable(c: &Chain, ws: &Workspace, n: usize) {
     assert_eq!(solved, n, "{}: inner points not reachable", c.tip());
 }
 
+/// The README's figures: inner ball radius (m, to 5 mm) and the share of
+/// sampled tip positions it covers (percent, to half a point).
+fn assert_figures(c: &Chain, ws: &Workspace, radius: f64, coverage_percent: f64) {
+    assert!(
+        (ws.radius - radius).abs() <= 0.005,
+        "{}: radius {} m, the README says {radius}",
+        c.tip(),
+        ws.radius
+    );
+    assert!(
+        (100.0 * ws.coverage - coverage_percent).abs() <= 0.5,
+        "{}: coverage {}%, the README says {coverage_percent}%",
+        c.tip(),
+        100.0 * ws.coverage
+    );
+}
+
 #[test]
 fn ur5e_inner_ball_is_reachable() {
     let c = chain("ur5e", "base_link", "tool0");
@@ -57,8 +74,7 @@ fn ur5e_inner_ball_is_reachable() {
     // samples cannot exceed the sum of the link offsets.
     assert!(ws.max_reach <= c.length_scale());
     assert!(ws.max_reach > 0.85, "{}", ws.max_reach);
-    assert!(ws.radius > 0.3 && ws.radius < 0.95, "{}", ws.radius);
-    assert!(ws.coverage > 0.03, "{}", ws.coverage);
+    assert_figures(&c, &ws, 0.33, 7.5);
     inner_points_are_reachable(&c, &ws, 2000);
     // Far points are neither in the ball nor sampled.
     let far = ws.center + Vector3::new(3.0, 0.0, 0.0);
@@ -67,12 +83,12 @@ fn ur5e_inner_ball_is_reachable() {
 
 #[test]
 fn panda_and_iiwa_inner_balls_are_reachable() {
-    for c in [
-        chain("panda", "panda_link0", "panda_hand_tcp"),
-        chain("iiwa14", "iiwa_link_0", "iiwa_link_ee"),
+    for (c, radius, coverage) in [
+        (chain("panda", "panda_link0", "panda_hand_tcp"), 0.67, 59.0),
+        (chain("iiwa14", "iiwa_link_0", "iiwa_link_ee"), 0.27, 4.0),
     ] {
         let ws = Workspace::estimate(&c, &WorkspaceOptions::default()).unwrap();
-        assert!(ws.radius > 0.2, "{}: {}", c.tip(), ws.radius);
+        assert_figures(&c, &ws, radius, coverage);
         inner_points_are_reachable(&c, &ws, 1000);
     }
 }
@@ -87,7 +103,7 @@ fn a_planar_arm_has_a_planar_workspace() {
     // Inside the reach 0.5 + 0.4 + 0.3 = 1.2 m.
     assert!(ws.center.norm() + ws.radius <= 1.2);
     assert!(ws.max_reach <= 1.2 + 1e-12 && ws.max_reach > 1.19);
-    assert!(ws.radius > 0.3, "{}", ws.radius);
+    assert_figures(&c, &ws, 1.13, 93.0);
     inner_points_are_reachable(&c, &ws, 2000);
     // Off the plane is outside.
     assert!(!ws.contains(&(ws.center + Vector3::new(0.0, 0.0, 1e-6))));
@@ -111,5 +127,49 @@ fn bad_options_are_typed_errors() {
     assert_eq!(
         Workspace::estimate(&c, &coarse).unwrap_err().kind(),
         "invalid_value"
+    );
+}
+
+/// The README's UR void: the flange never comes within d4 - d6 = 3.4 cm of
+/// the base axis (the wrist offsets d4 and d6 of UR's DH table, in the
+/// controller frame `base`), in 10^5 random configurations and by IK aimed
+/// at the axis; and the inner ball stays clear of it.
+#[test]
+fn the_ur5e_flange_never_reaches_the_base_axis() {
+    let c = chain("ur5e", "base", "tool0");
+    let (d4, d6) = (0.1333, 0.0996);
+    let mut rng = SplitMix64::new(5);
+    let mut closest = f64::INFINITY;
+    for _ in 0..100_000 {
+        let q = robots_common::random_q(&c, &mut rng);
+        let p = c.fk(&q).unwrap().translation.vector;
+        closest = closest.min(p.x.hypot(p.y));
+    }
+    println!("closest approach to the base axis: {closest:.4} m");
+    assert!(closest >= d4 - d6 - 1e-12, "{closest}");
+    // Sampling comes close to the bound (it is attained).
+    assert!(closest < d4 - d6 + 0.01, "{closest}");
+    for z in [0.2, 0.4, 0.6] {
+        let target = Target::Position(Vector3::new(0.0, 0.0, z));
+        let sol = ik::solve(&c, &target, None, &IkOptions::default()).unwrap();
+        assert_eq!(sol.status, IkStatus::NotConverged, "z = {z}");
+        assert!(
+            sol.position_error >= d4 - d6 - 1e-9,
+            "{}",
+            sol.position_error
+        );
+    }
+    let ws = Workspace::estimate(
+        &chain("ur5e", "base_link", "tool0"),
+        &WorkspaceOptions::default(),
+    )
+    .unwrap();
+    // base_link and base share the z axis; the ball must not reach within
+    // the void's radius of it.
+    let axis_distance = ws.center.x.hypot(ws.center.y);
+    assert!(
+        axis_distance - ws.radius >= d4 - d6 - 1e-9,
+        "{axis_distance} {}",
+        ws.radius
     );
 }

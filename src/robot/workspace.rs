@@ -229,9 +229,11 @@ impl Workspace {
         }
         // Sub-cell voids (the UR arms cannot bring the flange within
         // d4 - d6 = 3.4 cm of the base axis) hide from any grid, so the
-        // ball is certified by inverse kinematics on random points in it:
-        // a point that fails shrinks the ball, and the search goes on until
-        // a round of points all succeed.
+        // ball is certified by inverse kinematics on points in it: the
+        // ball's point nearest the first joint's axis (where such voids
+        // lie) and 26 points on its surface, then random points; a point
+        // that fails shrinks the ball, and the search goes on until a round
+        // of points all succeed.
         let candidates = cell_balls(&grid, h, kdim);
         let normal = planar.then(|| axes.row(2).transpose());
         let mut unreachable = Vec::new();
@@ -241,10 +243,23 @@ impl Workspace {
             restarts: 20,
             ..IkOptions::default()
         };
+        let first_axis = chain
+            .joints()
+            .first()
+            .filter(|j| !j.is_prismatic())
+            .map(|j| {
+                (
+                    j.origin.translation.vector,
+                    (j.origin.rotation * j.axis.into_inner()).normalize(),
+                )
+            });
         for _round in 0..options.certify_rounds {
             let mut failed = false;
-            for _ in 0..options.certify_points {
-                let p = center + random_in_ball(&mut rng, normal.as_ref()) * radius;
+            let probes = probe_points(&center, radius, first_axis, normal.as_ref());
+            let random = (0..options.certify_points)
+                .map(|_| center + random_in_ball(&mut rng, normal.as_ref()) * radius)
+                .collect::<Vec<_>>();
+            for p in probes.into_iter().chain(random) {
                 let sol = ik::solve(chain, &Target::Position(p), None, &ik_options)?;
                 if sol.status == IkStatus::Converged {
                     certified += 1;
@@ -426,6 +441,48 @@ fn best_ball(
         })
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .unwrap_or((Vector3::zeros(), 0.0))
+}
+
+/// Points of the ball (or disc, in the plane of `normal`) where sub-cell
+/// voids lie: the point nearest the first joint's axis `(point, direction)`
+/// and 26 points on the surface (directions of a cube's faces, edges and
+/// corners), each just inside.
+fn probe_points(
+    center: &Vector3<f64>,
+    radius: f64,
+    axis: Option<(Vector3<f64>, Vector3<f64>)>,
+    normal: Option<&Vector3<f64>>,
+) -> Vec<Vector3<f64>> {
+    let inside = 0.999 * radius;
+    let flat = |d: Vector3<f64>| match normal {
+        Some(n) => d - n * n.dot(&d),
+        None => d,
+    };
+    let mut out = Vec::with_capacity(27);
+    if let Some((a, u)) = axis {
+        // The axis point nearest the centre, then towards it.
+        let foot = a + u * u.dot(&(center - a));
+        let to_axis = flat(foot - center);
+        let d = to_axis.norm();
+        if d > 0.0 {
+            out.push(center + to_axis * (d.min(inside) / d));
+        }
+    }
+    for i in -1i32..=1 {
+        for j in -1i32..=1 {
+            for k in -1i32..=1 {
+                if (i, j, k) == (0, 0, 0) {
+                    continue;
+                }
+                let d = flat(Vector3::new(i as f64, j as f64, k as f64));
+                let n = d.norm();
+                if n > 1e-9 {
+                    out.push(center + d * (inside / n));
+                }
+            }
+        }
+    }
+    out
 }
 
 /// A ball is shrunk to this fraction of its distance to a point that
