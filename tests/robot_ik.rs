@@ -10,9 +10,9 @@ use tangent::rng::SplitMix64;
 use tangent::robot::ik::{self, IkOptions, IkStatus, Target};
 use tangent::robot::Chain;
 
-/// Runs `n` round trips and returns the success rate; checks every answer
-/// independently with FK and against the limits.
-fn round_trips(chain: &Chain, n: usize, pose: bool, seed: u64) -> f64 {
+/// Runs `n` round trips and returns how many converged; checks every
+/// answer independently with FK and against the limits.
+fn round_trips(chain: &Chain, n: usize, pose: bool, seed: u64) -> usize {
     let mut rng = SplitMix64::new(seed);
     let options = IkOptions::default();
     let mut ok = 0;
@@ -40,7 +40,7 @@ fn round_trips(chain: &Chain, n: usize, pose: bool, seed: u64) -> f64 {
             ok += 1;
         }
     }
-    let rate = ok as f64 / n as f64;
+    let rate = ok as f64 / n as f64; // for the log line
     println!(
         "{} {}: {ok}/{n} converged ({:.2}%), {:.1} iterations per solve",
         chain.tip(),
@@ -48,36 +48,38 @@ fn round_trips(chain: &Chain, n: usize, pose: bool, seed: u64) -> f64 {
         100.0 * rate,
         iterations as f64 / n as f64
     );
-    rate
+    ok
 }
 
+/// Round trips per robot and target kind; the README states the rates
+/// asserted below (100% everywhere but Panda poses, 99.95%).
 const N: usize = 10_000;
 
 #[test]
 fn ur5e_round_trips() {
     let c = chain("ur5e", "base_link", "tool0");
-    assert!(round_trips(&c, N, true, 1) >= 0.999);
-    assert!(round_trips(&c, N, false, 2) >= 0.999);
+    assert!(round_trips(&c, N, true, 1) == N);
+    assert!(round_trips(&c, N, false, 2) == N);
 }
 
 #[test]
 fn panda_round_trips() {
     let c = chain("panda", "panda_link0", "panda_hand_tcp");
-    assert!(round_trips(&c, N, true, 3) >= 0.999);
-    assert!(round_trips(&c, N, false, 4) >= 0.999);
+    assert!(round_trips(&c, N, true, 3) >= N * 9995 / 10_000);
+    assert!(round_trips(&c, N, false, 4) == N);
 }
 
 #[test]
 fn iiwa14_round_trips() {
     let c = chain("iiwa14", "iiwa_link_0", "iiwa_link_ee");
-    assert!(round_trips(&c, N, true, 5) >= 0.999);
-    assert!(round_trips(&c, N, false, 6) >= 0.999);
+    assert!(round_trips(&c, N, true, 5) == N);
+    assert!(round_trips(&c, N, false, 6) == N);
 }
 
 #[test]
 fn planar_round_trips_and_agrees_with_closed_form_reach() {
     let c = chain("planar3r", "base", "tip");
-    assert!(round_trips(&c, N, false, 7) >= 0.999);
+    assert!(round_trips(&c, N, false, 7) == N);
     // Out of reach (|p| > 1.2 m) or off the plane: reported, not converged.
     for p in [[1.3, 0.0, 0.0], [0.5, 0.2, 0.1]] {
         let target = Target::Position(nalgebra::Vector3::from(p));

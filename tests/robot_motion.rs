@@ -15,22 +15,21 @@ use tangent::robot::Chain;
 const UR_Q0: [f64; 6] = [0.3, -1.6, 1.8, -1.8, -1.57, 0.0];
 const PANDA_Q0: [f64; 7] = [0.0, -0.5, 0.0, -2.2, 0.0, 1.8, 0.8];
 
-/// Checks the trajectory against the plan with independent FK, and the
-/// rates against central differences; `skip` excludes times where the
-/// orientation law's acceleration jumps.
+/// Checks the rates: `J q'` is the plan's velocity (the rate solve, which
+/// `follow` does not check itself), and `q'`, `q''` agree with central
+/// differences of `q`, `q'`; `skip` excludes times where the orientation
+/// law's acceleration jumps. (The positions are checked against the
+/// closed-form UR inverse kinematics below; `follow` itself stops with
+/// `TrackingLost` when its own FK leaves the plan.)
 fn check_consistency(
     c: &Chain,
     plan: &tangent::Solution<3>,
-    goal: &Vector3<f64>,
     traj: &JointTrajectory,
     skip: Option<f64>,
 ) {
     let n = c.dof();
     for i in 0..traj.len() {
         let t = traj.times[i];
-        let pose = c.fk(traj.q_at(i)).unwrap();
-        let want = goal + plan.state(t).position;
-        assert!((pose.translation.vector - want).norm() < 1e-9, "t = {t}");
         // J q' is the plan's velocity.
         let j = c.jacobian(traj.q_at(i)).unwrap();
         let v = j * nalgebra::DVector::from_column_slice(traj.qd_at(i));
@@ -83,15 +82,88 @@ fn ur5e_follows_a_moving_start_plan_with_orientation_held() {
     let plan = tangent::solve(&(p0 - goal), &v0, 1.0).unwrap();
     let traj = follow(&c, &plan, &goal, &UR_Q0, Orientation::Hold, 1000.0).unwrap();
     assert_eq!(traj.len(), (plan.t_final() * 1000.0).floor() as usize + 2);
-    check_consistency(&c, &plan, &goal, &traj, None);
-    for i in 0..traj.len() {
-        let r = c.fk(traj.q_at(i)).unwrap().rotation;
-        assert!(r.angle_to(&start.rotation) < 1e-7);
-    }
+    check_consistency(&c, &plan, &traj, None);
+    matches_the_closed_form_ik(&c, &plan, &goal, start.rotation, &traj);
     let last = traj.len() - 1;
-    assert!((c.fk(traj.q_at(last)).unwrap().translation.vector - goal).norm() < 1e-9);
     assert!(traj.qd_at(last).iter().all(|v| v.abs() < 1e-9));
-    assert!(traj.max_position_error < 1e-9);
+}
+
+/// Every sample of a UR5e move with orientation held is the closed-form
+/// inverse kinematics (`robot::ur`, all solutions, the one nearest the
+/// sample) of the plan's position at that time: an independent check of
+/// the Newton tracking.
+fn matches_the_closed_form_ik(
+    c: &Chain,
+    plan: &tangent::Solution<3>,
+    goal: &Vector3<f64>,
+    rotation: UnitQuaternion<f64>,
+    traj: &JointTrajectory,
+) {
+    use tangent::robot::ur::{UrArm, UrDh};
+    let arm = UrArm::from_chain(c, UrDh::UR5E).unwrap();
+    let mut worst = 0.0f64;
+    for i in 0..traj.len() {
+        let p = goal + plan.state(traj.times[i]).position;
+        let target = nalgebra::Isometry3::from_parts(p.into(), rotation);
+        let q = arm
+            .nearest(c, &target, traj.q_at(i))
+            .unwrap_or_else(|| panic!("no closed-form solution at t = {}", traj.times[i]));
+        let d = q
+            .iter()
+            .zip(traj.q_at(i))
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        worst = worst.max(d);
+    }
+    println!(
+        "{} samples within {worst:.1e} rad of the closed form",
+        traj.len()
+    );
+    assert!(worst < 1e-7, "{worst:e} rad from the closed-form IK");
+}
+
+/// The README's 5 s UR5e move at 1 kHz: every sample agrees with the
+/// closed-form IK, and Newton took one step over its 5001 samples (the
+/// third-order prediction is within the tolerance everywhere else).
+#[test]
+fn the_five_second_ur5e_move_is_the_closed_form_ik_and_needs_one_newton_step() {
+    let (c, plan, goal, traj) = robots_common::ur5e_five_second_move();
+    assert_eq!(traj.len(), 5001);
+    let rotation = c.fk(&robots_common::UR5E_Q0).unwrap().rotation;
+    matches_the_closed_form_ik(&c, &plan, &goal, rotation, &traj);
+    println!("{} Newton steps", traj.newton_steps);
+    assert!(traj.newton_steps <= 1, "{} Newton steps", traj.newton_steps);
+}
+
+/// On the redundant Panda the rates are the minimum-norm ones: `q'` equals
+/// the pseudo-inverse (by SVD, not the rate solve of `follow`) of the
+/// Jacobian applied to the tip's twist, position only or with the
+/// orientation held.
+#[test]
+fn panda_rates_are_minimum_norm() {
+    let c = chain("panda", "panda_link0", "panda_hand_tcp");
+    let p0 = c.fk(&PANDA_Q0).unwrap().translation.vector;
+    let goal = p0 + Vector3::new(0.1, -0.2, 0.1);
+    let plan = tangent::solve(&(p0 - goal), &Vector3::new(0.05, 0.0, 0.1), 2.0).unwrap();
+    for (orientation, rows) in [(Orientation::Free, 3), (Orientation::Hold, 6)] {
+        let traj = follow(&c, &plan, &goal, &PANDA_Q0, orientation, 200.0).unwrap();
+        let mut worst = 0.0f64;
+        for i in 0..traj.len() {
+            let j = c.jacobian(traj.q_at(i)).unwrap();
+            let j = j.rows(0, rows).into_owned();
+            let mut twist = nalgebra::DVector::zeros(rows);
+            twist
+                .rows_mut(0, 3)
+                .copy_from(&plan.state(traj.times[i]).velocity);
+            let pinv = j.clone().pseudo_inverse(1e-12).unwrap();
+            let want = pinv * twist;
+            let scale = want.norm().max(1e-3);
+            let got = nalgebra::DVector::from_column_slice(traj.qd_at(i));
+            worst = worst.max((got - want).norm() / scale);
+        }
+        println!("{orientation:?}: q' within {worst:.1e} (relative) of J+ x'");
+        assert!(worst < 1e-9, "{orientation:?}: {worst:e}");
+    }
 }
 
 #[test]
@@ -111,12 +183,12 @@ fn panda_follows_a_plan_while_turning_to_a_goal_orientation() {
         1000.0,
     )
     .unwrap();
-    check_consistency(&c, &plan, &goal, &traj, Some(0.5 * plan.t_final()));
+    check_consistency(&c, &plan, &traj, Some(0.5 * plan.t_final()));
     let last = c.fk(traj.q_at(traj.len() - 1)).unwrap();
     assert!(last.rotation.angle_to(&turn) < 1e-7);
     // Orientation free: only the position is tracked.
     let free = follow(&c, &plan, &goal, &PANDA_Q0, Orientation::Free, 500.0).unwrap();
-    check_consistency(&c, &plan, &goal, &free, None);
+    check_consistency(&c, &plan, &free, None);
 }
 
 #[test]
@@ -266,7 +338,7 @@ fn max_rbar_matches_the_scaling_law_of_a_rest_to_rest_move() {
             found.evaluations
         );
         assert!(
-            rel < 2e-3,
+            rel <= tangent::tolerances::RBAR_BRACKET,
             "{}: found {} predicted {predicted}",
             c.tip(),
             found.rbar

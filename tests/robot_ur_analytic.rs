@@ -48,7 +48,8 @@ fn every_ur5e_pose_gives_solutions_that_include_the_configuration() {
         "UR5e closed form: {:.2} solutions per pose on average",
         total as f64 / n as f64
     );
-    assert!(total as f64 / n as f64 > 7.0);
+    // The README: 7.1 on average.
+    assert!((total as f64 / n as f64 - 7.1).abs() < 0.05);
 }
 
 #[test]
