@@ -34,6 +34,21 @@ fn main() {
     }
     assert_eq!((sol.t_final() * 1000.0).round() / 1000.0, 12.641);
     assert!(tangent::verify::verify(&sol).check().is_ok());
-    let end = sol.state(sol.t_final());
-    assert!(end.position.norm() < 1e-12 && end.velocity.norm() < 1e-12);
+    // An independent forward simulation: the optimal acceleration applied
+    // from the initial state (midpoint rule, 2e5 steps) ends at rest at the
+    // goal, to the rule's error of about h^2.
+    let n = 200_000;
+    let h = sol.t_final() / n as f64;
+    let (mut w, mut z) = (sol.w0, sol.z0);
+    for k in 0..n {
+        let a = sol.acceleration((k as f64 + 0.5) * h);
+        w += z * h + a * (0.5 * h * h);
+        z += a * h;
+    }
+    println!(
+        "forward simulation ends {:.1e} m, {:.1e} m/s from rest at the goal",
+        w.norm(),
+        z.norm()
+    );
+    assert!(w.norm() < 1e-6 && z.norm() < 1e-6);
 }

@@ -22,8 +22,12 @@
 //! let w0 = Vector3::new(0.4, -0.2, 0.1); // position relative to the goal (m)
 //! let z0 = Vector3::new(0.0, 0.5, 0.0); // velocity (m/s)
 //! let sol = tangent::solve(&w0, &z0, 2.0).unwrap(); // |a| <= 2 m/s^2
-//! let end = sol.state(sol.t_final());
-//! assert!(end.position.norm() < 1e-12 && end.velocity.norm() < 1e-12);
+//! // The closed-form trajectory, integrated back from rest at the goal,
+//! // starts at the data.
+//! let start = sol.state(0.0);
+//! assert!((start.position - w0).norm() < 1e-12 && (start.velocity - z0).norm() < 1e-12);
+//! // Independent of the solver: the law integrated forward reaches the goal,
+//! // T is within its bounds, and the control turns by less than 180 degrees.
 //! assert!(tangent::verify::verify(&sol).check().is_ok());
 //! ```
 
