@@ -32,12 +32,13 @@ pub enum InputError {
     /// The dimension is zero or larger than the dynamic entry point supports.
     #[error("dimension {0} is not supported (1 to {max})", max = crate::MAX_DYNAMIC_DIM)]
     UnsupportedDimension(usize),
-    /// The data scaled by `1/rbar` is outside `[1e-150, 1e150]` (and not zero).
-    #[error("{field} is out of the range solved in f64 (|{field}| / rbar = {magnitude:e}, allowed 1e-150 to 1e150)")]
+    /// The minimum time of this data (or the law's rate, `1/T` times its
+    /// shape) overflows f64 or falls below its normal range.
+    #[error("the minimum time for this data is out of the range of f64 (largest |{field}| = {magnitude:e}, relative to rbar)")]
     OutOfRange {
-        /// `"w0"` or `"z0"`.
+        /// `"w0"` or `"z0"`, whichever has the larger component.
         field: &'static str,
-        /// The scaled magnitude that overflowed.
+        /// That component's magnitude.
         magnitude: f64,
     },
 }

@@ -41,6 +41,7 @@ pub mod plane;
 pub mod planner;
 pub mod rng;
 pub mod robot;
+pub(crate) mod scale;
 pub mod solver;
 pub mod tolerances;
 pub mod verify;

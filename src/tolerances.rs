@@ -128,11 +128,11 @@ pub const MAX_ADVANCE_STEPS: usize = 1_000_000;
 /// from their computation).
 pub const CLAIMED_TIME_ROUNDING: f64 = 64.0 * f64::EPSILON;
 
-/// Contract checked by [`crate::verify::law::certify`]: angle (rad)
-/// between `z0` and the line of `w0` below which the data is treated as
-/// colinear by the `turn` check (closer than that, the optimal law's
-/// closest approach to zero is at rounding level and its turn is pi within
-/// rounding).
+/// Contract checked by [`crate::verify::law::certify`]: the velocity
+/// across the line of `w0`, relative to the move's speed scale `|z0| +
+/// sqrt(rbar |w0|)`, below which the data is treated as colinear by the
+/// `turn` check (closer than that, the optimal law's closest approach to
+/// zero is at rounding level and its turn is pi within rounding).
 pub const COLINEAR_ANGLE: f64 = 1e-10;
 
 // ---- Robot model ([`crate::robot::ur`], [`crate::robot::workspace`]) ----

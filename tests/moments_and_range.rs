@@ -7,7 +7,6 @@ mod common;
 use common::{d, reference_moments};
 use nalgebra::Vector3;
 use tangent::solver::integrals::Line;
-use tangent::solver::{MAX_SCALED, MIN_SCALED};
 use tangent::{solve, InputError, SolveError};
 
 #[test]
@@ -57,49 +56,72 @@ fn closed_form_moments_match_the_reference_over_a_grid_of_p() {
 }
 
 #[test]
-fn out_of_range_boundaries_hold_on_both_sides() {
-    let z = Vector3::new(0.0, 1.0, 0.0);
+fn out_of_range_only_when_t_leaves_the_normal_range() {
     let is_range = |r: Result<tangent::Solution<3>, SolveError>| {
         matches!(r, Err(SolveError::Input(InputError::OutOfRange { .. })))
     };
-    for rbar in [1.0, 1e-3, 1e3] {
-        // |w0| / rbar just inside and just outside [MIN_SCALED, MAX_SCALED].
-        let inside_hi = Vector3::new(MAX_SCALED * rbar * 0.999, 0.0, 0.0);
-        let outside_hi = Vector3::new(MAX_SCALED * rbar * 1.001, 0.0, 0.0);
-        let inside_lo = Vector3::new(MIN_SCALED * rbar * 1.001, 0.0, 0.0);
-        let outside_lo = Vector3::new(MIN_SCALED * rbar * 0.999, 0.0, 0.0);
-        let zs = z * rbar; // a velocity well inside the range
-        assert!(
-            solve(&inside_hi, &zs, rbar).is_ok(),
-            "rbar {rbar}: |w0| just below the top"
-        );
-        assert!(
-            is_range(solve(&outside_hi, &zs, rbar)),
-            "rbar {rbar}: |w0| just above the top"
-        );
-        assert!(
-            solve(&inside_lo, &zs, rbar).is_ok(),
-            "rbar {rbar}: |w0| just above the bottom"
-        );
-        assert!(
-            is_range(solve(&outside_lo, &zs, rbar)),
-            "rbar {rbar}: |w0| just below the bottom"
-        );
-        // The same for z0, with w0 well inside.
-        let w = Vector3::new(rbar, 0.0, 0.0);
-        assert!(solve(&w, &(z * (MAX_SCALED * rbar * 0.999)), rbar).is_ok());
-        assert!(is_range(solve(
-            &w,
-            &(z * (MAX_SCALED * rbar * 1.001)),
-            rbar
-        )));
-        assert!(solve(&w, &(z * (MIN_SCALED * rbar * 1.001)), rbar).is_ok());
-        assert!(is_range(solve(
-            &w,
-            &(z * (MIN_SCALED * rbar * 0.999)),
-            rbar
-        )));
-        // Zero is not out of range.
-        assert!(solve(&Vector3::zeros(), &zs, rbar).is_ok());
+    let x = |v: f64| Vector3::new(v, 0.0, 0.0);
+    let zero = Vector3::zeros();
+    // Rest to rest, T = 2 sqrt(|w0| / rbar): 2e307 is finite, 2e308 is not.
+    let t = solve(&x(1e307), &zero, 1e-307).unwrap().t_final();
+    assert!((t / 2e307 - 1.0).abs() < 1e-15, "{t}");
+    assert!(is_range(solve(&x(1e308), &zero, 1e-308)));
+    // 2e-300 is normal, 2e-308 is below f64::MIN_POSITIVE.
+    let t = solve(&x(1e-300), &zero, 1e300).unwrap().t_final();
+    assert!((t / 2e-300 - 1.0).abs() < 1e-15, "{t}");
+    assert!(is_range(solve(&x(1e-308), &zero, 1e308)));
+    // From the goal at speed v: brake, come back, T = (1 + sqrt 2) v / rbar:
+    // 2.4e307 is finite, 2.4e308 is not.
+    let y = |v: f64| Vector3::new(0.0, v, 0.0);
+    let t = solve(&zero, &y(1e300), 1e-7).unwrap().t_final();
+    assert!((t / (1.0 + 2f64.sqrt()) / 1e307 - 1.0).abs() < 1e-15, "{t}");
+    assert!(is_range(solve(&zero, &y(1e300), 1e-8)));
+    // Zero is not out of range, and tiny or huge data with a moderate T is
+    // solved and verified (the example among them).
+    assert_eq!(solve(&zero, &zero, 1e-300).unwrap().t_final(), 0.0);
+    for (w0, z0, rbar) in [
+        (x(1e-300), y(1e-300), 1e300),
+        (x(1e300), y(1e145), 1e-10),
+        (x(1e-310), y(0.0), 1e-310),
+        (
+            Vector3::new(3e200, -1e200, 2e200),
+            Vector3::new(1e100, 1e100, -2e100),
+            7.0,
+        ),
+    ] {
+        let s = solve(&w0, &z0, rbar).unwrap();
+        let v = tangent::verify::verify(&s);
+        assert!(v.check().is_ok(), "{w0:?} {z0:?} {rbar}: {v:?}");
+    }
+}
+
+/// The problem's invariances hold exactly in floating point: scaling
+/// `(w0, z0)` by `(k^2, k)` with `k = 2^{+-500}` scales `T` by `k`, and
+/// scaling `(w0, z0, rbar)` by `2^{+-700}` leaves it unchanged, bit for bit.
+#[test]
+fn power_of_two_scalings_scale_t_exactly() {
+    use tangent::rng::SplitMix64;
+    let mut g = SplitMix64::new(77);
+    let two = |n: i32| 2f64.powi(n);
+    for _ in 0..2000 {
+        let v = |g: &mut SplitMix64| {
+            Vector3::new(
+                g.uniform(-1.0, 1.0),
+                g.uniform(-1.0, 1.0),
+                g.uniform(-1.0, 1.0),
+            )
+        };
+        let (w0, z0, rbar) = (v(&mut g), v(&mut g), g.uniform(0.5, 3.0));
+        let t = solve(&w0, &z0, rbar).unwrap().t_final();
+        for n in [500, -500] {
+            let k = two(n);
+            let tk = solve(&(w0 * k * k), &(z0 * k), rbar).unwrap().t_final();
+            assert_eq!(tk, t * k, "k = 2^{n}: {w0:?} {z0:?} {rbar}");
+        }
+        for n in [700, -700] {
+            let c = two(n);
+            let tc = solve(&(w0 * c), &(z0 * c), rbar * c).unwrap().t_final();
+            assert_eq!(tc, t, "c = 2^{n}: {w0:?} {z0:?} {rbar}");
+        }
     }
 }

@@ -116,8 +116,9 @@ fn bad_input_gives_typed_errors() {
         solve_slice(&[1.0; 4], &[1.0; 4], 1.0),
         Err(SolveError::Input(InputError::UnsupportedDimension(4)))
     ));
+    // T = 2 sqrt(|w0| / rbar) ~ 1e310 does not fit in f64 (rbar subnormal).
     assert!(matches!(
-        solve(&(w * 1e300), &w, 1e-300),
+        solve(&(w * 1e300), &w, 1e-320),
         Err(SolveError::Input(InputError::OutOfRange {
             field: "w0",
             ..
@@ -178,22 +179,19 @@ fn forward_simulation_reaches_the_goal() {
 }
 
 #[test]
-fn regression_underflowed_position_is_rejected_not_hung() {
+fn regression_underflowed_position_is_solved_not_hung() {
     // |w0| / rbar = 1e-372 underflowed to zero and sent NaN into an SVD that
-    // never returned; now the scaled range is checked and the SVD is capped.
+    // never returned; the SVD is capped, and the data is now solved in
+    // units scaled by powers of two, where nothing underflows (T ~ 1e-186).
     let w = Vector3::new(
         1.1908176562053385e-172,
         3.822422917058244e-173,
         -1.7560390455305113e-172,
     );
     let z = Vector3::new(17697787597903.96, 18283086970769.31, -13214233395346.842);
-    assert!(matches!(
-        solve(&w, &z, 1.0000000000000005e200),
-        Err(SolveError::Input(InputError::OutOfRange {
-            field: "w0",
-            ..
-        }))
-    ));
+    let s = solve(&w, &z, 1.0000000000000005e200).unwrap();
+    let v = verify::verify(&s);
+    assert!(v.check().is_ok() && s.t_final() > 1e-190, "{v:?}");
 }
 
 /// Two states next to the switching surface that the 1e7-case run found

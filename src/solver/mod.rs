@@ -17,6 +17,7 @@ pub(crate) mod table;
 
 use crate::error::{InputError, SolveError};
 use crate::plane::{reduce, Plane, Span};
+use crate::scale::Scale;
 use crate::tolerances;
 use integrals::Line;
 use nalgebra::{Complex, SVector, Vector2};
@@ -206,8 +207,8 @@ impl<const N: usize> Solution<N> {
                 let k = rbar * tf;
                 (
                     [
-                        k * tf * (sigma * m.m0[0] - m.m1[0]),
-                        k * tf * (sigma * m.m0[1] - m.m1[1]),
+                        k * (tf * (sigma * m.m0[0] - m.m1[0])),
+                        k * (tf * (sigma * m.m0[1] - m.m1[1])),
                     ],
                     [-k * m.m0[0], -k * m.m0[1]],
                 )
@@ -249,13 +250,6 @@ pub fn warm_up() {
     table::warm_up();
 }
 
-/// Largest `|w0| / rbar` and `|z0| / rbar` solved: beyond, squares and
-/// products of the data would leave the range of f64.
-pub const MAX_SCALED: f64 = 1e150;
-
-/// Smallest nonzero `|w0| / rbar` and `|z0| / rbar` solved (see [`MAX_SCALED`]).
-pub const MIN_SCALED: f64 = 1e-150;
-
 /// Validates the input of a solve.
 fn check<const N: usize>(
     w0: &SVector<f64, N>,
@@ -294,28 +288,45 @@ pub fn solve<const N: usize>(
     rbar: f64,
 ) -> Result<Solution<N>, SolveError> {
     check(w0, z0, rbar)?;
+    // Solved in units where rbar and the time scale are near 1 (exact
+    // powers of two), so the whole f64 range solves alike.
+    let scale = Scale::of(w0.amax(), z0.amax(), rbar);
+    let ws = w0.map(|x| scale.position(x));
+    let zs = z0.map(|x| scale.velocity(x));
+    let mut sol = solve_scaled(&ws, &zs, scale.bound(rbar))?;
+    sol.w0 = *w0;
+    sol.z0 = *z0;
+    sol.law.rbar = rbar;
+    sol.law.t_final = scale.time_back(sol.law.t_final);
+    sol.law.p = sol.law.p.map(|x| scale.rate_back(x));
+    if let Case::BangBang(b) = &mut sol.case {
+        b.t_final = scale.time_back(b.t_final);
+        b.s1 = scale.time_back(b.s1);
+    }
+    let t = sol.law.t_final;
+    let normal = t == 0.0 || (t.is_finite() && t >= f64::MIN_POSITIVE);
+    if !(normal && sol.law.p.iter().all(|x| x.is_finite())) {
+        // T (or the law's rate) overflows or falls below the normal range.
+        let magnitude = w0.amax().max(z0.amax());
+        return Err(InputError::OutOfRange {
+            field: if w0.amax() >= z0.amax() { "w0" } else { "z0" },
+            magnitude,
+        }
+        .into());
+    }
+    Ok(sol)
+}
+
+/// [`solve`] on data already scaled to `rbar` and a time scale near 1.
+fn solve_scaled<const N: usize>(
+    w0: &SVector<f64, N>,
+    z0: &SVector<f64, N>,
+    rbar: f64,
+) -> Result<Solution<N>, SolveError> {
     let red = reduce(w0, z0);
     // Scaled planar data (rbar = 1).
     let w = [red.w[0] / rbar, 0.0];
     let z = [red.z[0] / rbar, red.z[1] / rbar];
-    let scaled = [
-        ("w0", w[0].abs(), red.w[0]),
-        (
-            "z0",
-            z[0].abs().max(z[1].abs()),
-            red.z[0].abs().max(red.z[1]),
-        ),
-    ];
-    for (field, m, original) in scaled {
-        // Too large, or a nonzero value lost to underflow in the scaling.
-        if !m.is_finite() || m > MAX_SCALED || (original != 0.0 && m < MIN_SCALED) {
-            return Err(InputError::OutOfRange {
-                field,
-                magnitude: m,
-            }
-            .into());
-        }
-    }
     let one = Complex::new(1.0, 0.0);
     let (t_final, e, p, rot, case) = match red.span {
         Span::Point => (

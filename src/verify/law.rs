@@ -49,6 +49,7 @@
 
 use super::quadrature::integrate;
 use crate::error::InputError;
+use crate::scale::Scale;
 use crate::solver::one_d;
 use crate::tolerances;
 use nalgebra::Vector2;
@@ -162,10 +163,13 @@ fn planar(w0: &[f64], z0: &[f64]) -> (Vector2<f64>, Vector2<f64>, bool) {
     let along = dot(z0, &e1);
     let across: Vec<f64> = z0.iter().zip(&e1).map(|(z, e)| z - along * e).collect();
     let nc = norm(&across);
-    // Colinear for the turn check when z0 is within COLINEAR_ANGLE of the
-    // line of w0: closer than that, the optimal law's closest approach to
-    // zero is at rounding level and its turn is pi within rounding.
-    let colinear = !(nc > COLINEAR_ANGLE * nz);
+    // Colinear for the turn check when the velocity across the line of w0
+    // is within COLINEAR_ANGLE of the move's speed scale, |z0| +
+    // sqrt(|w0|) (data already divided by rbar): closer than that, the
+    // optimal law's closest approach to zero is at rounding level and its
+    // turn is pi within rounding (this includes a tiny z0 across a large
+    // w0, which is nearly at rest).
+    let colinear = !(nc > COLINEAR_ANGLE * (nz + nw.sqrt()));
     let w = Vector2::new(dot(w0, &e1), 0.0);
     let z = Vector2::new(along, if colinear { 0.0 } else { nc });
     (w, z, !colinear)
@@ -243,6 +247,47 @@ fn upper_bound(w: Vector2<f64>, z: Vector2<f64>) -> (f64, f64) {
     (nz + 2.0 * s.sqrt(), sqrt_slack(nz, s, size))
 }
 
+/// A claim in units where `rbar` and the time scale are near 1 (exact
+/// powers of two, [`crate::scale`]): every check is invariant under that
+/// rescaling, and nothing over- or underflows for any finite claim.
+struct Scaled {
+    scale: Scale,
+    w0: Vec<f64>,
+    z0: Vec<f64>,
+    rbar: f64,
+    t_final: f64,
+    a: Vec<f64>,
+    b: Vec<f64>,
+}
+
+impl Scaled {
+    fn of(claim: &Claim<'_>) -> Scaled {
+        let amax = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let scale = Scale::of(amax(claim.w0), amax(claim.z0), claim.rbar);
+        Scaled {
+            scale,
+            w0: claim.w0.iter().map(|&x| scale.position(x)).collect(),
+            z0: claim.z0.iter().map(|&x| scale.velocity(x)).collect(),
+            rbar: scale.bound(claim.rbar),
+            t_final: scale.time(claim.t_final),
+            a: claim.a.to_vec(),
+            // r(t) = rbar (a + b t): with t = k t', the rate per scaled unit is b k.
+            b: claim.b.iter().map(|&x| scale.time_back(x)).collect(),
+        }
+    }
+
+    fn claim(&self) -> Claim<'_> {
+        Claim {
+            w0: &self.w0,
+            z0: &self.z0,
+            rbar: self.rbar,
+            t_final: self.t_final,
+            a: &self.a,
+            b: &self.b,
+        }
+    }
+}
+
 /// Checks a claim; see the module documentation for what each check
 /// proves.
 pub fn certify(claim: &Claim<'_>) -> Result<Certificate, ClaimError> {
@@ -269,11 +314,12 @@ pub fn certify(claim: &Claim<'_>) -> Result<Certificate, ClaimError> {
     if !(claim.rbar > 0.0 && claim.rbar.is_finite()) {
         return Err(InputError::InvalidBound(claim.rbar).into());
     }
-    let tf = claim.t_final;
-    if !(tf >= 0.0 && tf.is_finite()) {
-        return Err(ClaimError::InvalidTime(tf));
+    if !(claim.t_final >= 0.0 && claim.t_final.is_finite()) {
+        return Err(ClaimError::InvalidTime(claim.t_final));
     }
-    let rbar = claim.rbar;
+    let scaled = Scaled::of(claim);
+    let claim = &scaled.claim();
+    let (tf, rbar) = (claim.t_final, claim.rbar);
     let scaled = |v: &[f64]| -> Vec<f64> { v.iter().map(|x| x / rbar).collect() };
     let (w, z, is_planar) = planar(&scaled(claim.w0), &scaled(claim.z0));
     let mut checks = Vec::with_capacity(4);
@@ -363,6 +409,9 @@ fn end_state(claim: &Claim<'_>) -> f64 {
 /// (rbar T))` (length n each); `None` when the quadrature does not
 /// converge. Shares no code with the solver.
 pub fn forward_state(claim: &Claim<'_>, t: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let scaled = Scaled::of(claim);
+    let t = scaled.scale.time(t);
+    let claim = &scaled.claim();
     let (tf, rbar, n) = (claim.t_final, claim.rbar, claim.w0.len());
     let (a, b) = (claim.a, claim.b);
     let (na, nb) = (norm(a), norm(b));

@@ -28,6 +28,7 @@
 pub mod law;
 pub mod quadrature;
 
+use crate::scale::Scale;
 use crate::solver::{Case, Solution};
 use crate::tolerances;
 use nalgebra::{SVector, Vector2};
@@ -143,12 +144,19 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
     let (tf, rbar) = (law.t_final, law.rbar);
     let w = sol.plane.project(&sol.w0);
     let z = sol.plane.project(&sol.z0);
-    let lower_bound = projection_lower_bound(w, z, rbar);
-    let upper_bound = stop_then_go_bound(w, z, rbar);
+    // The bounds in units where rbar and the time scale are near 1.
+    let scale = Scale::of(w.amax(), z.amax(), rbar);
+    let (ws, zs, rs) = (
+        w.map(|x| scale.position(x)),
+        z.map(|x| scale.velocity(x)),
+        scale.bound(rbar),
+    );
+    let lower_bound = scale.time_back(projection_lower_bound(ws, zs, rs));
+    let upper_bound = scale.time_back(stop_then_go_bound(ws, zs, rs));
     let bang_bang = matches!(sol.case, Case::BangBang(_));
     let switching_distance = if matches!(sol.case, Case::Planar { .. }) {
-        // J = z conj(w) / |w|^(3/2) in the scaled problem (rbar = 1).
-        let (ws, zs) = (w / rbar, z / rbar);
+        // J = z conj(w) / |w|^(3/2) in the problem scaled to rbar = 1.
+        let (ws, zs) = (ws / rs, zs / rs);
         let k = ws.norm().powf(1.5);
         let j = (zs.x * ws.x + zs.y * ws.y, zs.y * ws.x - zs.x * ws.y);
         ((j.0 / k + std::f64::consts::SQRT_2).powi(2) + (j.1 / k).powi(2)).sqrt()
@@ -182,14 +190,18 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
             switching_distance,
         };
     }
-    let err = |dw: f64, dz: f64| dw / (rbar * tf * tf) + dz / (rbar * tf);
+    // Divided before the norm, and rbar T^2 as two factors: either may
+    // overflow where the measure does not.
+    let err = |dw: SVector<f64, N>, dz: SVector<f64, N>| {
+        (dw / (rbar * tf) / tf).norm() + (dz / (rbar * tf)).norm()
+    };
     let s0 = sol.state(0.0);
-    let start_error = err((s0.position - sol.w0).norm(), (s0.velocity - sol.z0).norm());
+    let start_error = err(s0.position - sol.w0, s0.velocity - sol.z0);
     let half = 0.5 * tf;
     let mid_error = match law::forward_state(&claim, half) {
         Some((fw, fz)) => {
             let s = sol.state(half);
-            let dw = s.position / (rbar * tf * tf) - SVector::<f64, N>::from_column_slice(&fw);
+            let dw = s.position / (rbar * tf) / tf - SVector::<f64, N>::from_column_slice(&fw);
             let dz = s.velocity / (rbar * tf) - SVector::<f64, N>::from_column_slice(&fz);
             dw.norm() + dz.norm()
         }
@@ -198,7 +210,8 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
     let control_norm_error = (0..65)
         .map(|k| {
             let t = tf * k as f64 / 65.0;
-            ((sol.acceleration(t).norm() - rbar) / rbar).abs()
+            // Divided first: |r| near the top of the range would overflow.
+            ((sol.acceleration(t) / rbar).norm() - 1.0).abs()
         })
         .fold(0.0, f64::max);
     Verification {

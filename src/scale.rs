@@ -1,0 +1,142 @@
+//! Exact rescaling by powers of two, so that every finite problem is solved
+//! and checked in units where `rbar` and the move's time scale are near 1.
+//!
+//! The problem is invariant under `(c w0, c z0, c rbar) -> T` and
+//! `(k^2 w0, k z0, rbar) -> k T`. With `c = 2^bound` and `k = 2^time`
+//! chosen from the data's binary exponents, `rbar / c` is in `[1, 2)` and
+//! `max(|w0| / (c k^2), (|z0| / (c k))^2)` is of order 1; multiplying by a
+//! power of two is exact wherever the result is a normal number, so the
+//! scaled problem is the given one. Components far below the move's scale
+//! may become subnormal or zero: their effect on `T` is below rounding.
+
+/// The powers of two of a problem's rescaling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Scale {
+    /// `rbar` is divided by `2^bound`.
+    bound: i32,
+    /// Times are divided by `2^time`.
+    time: i32,
+}
+
+/// `floor(log2 |x|)` for finite nonzero `x` (subnormals included): the
+/// biased exponent field, or for subnormals the position of the top bit.
+#[inline]
+fn exponent(x: f64) -> i32 {
+    let bits = x.to_bits() & !(1u64 << 63);
+    let field = (bits >> 52) as i32;
+    if field > 0 {
+        field - 1023
+    } else {
+        // Subnormal: value = mantissa * 2^-1074.
+        63 - bits.leading_zeros() as i32 - 1074
+    }
+}
+
+/// `x * 2^n`, exact whenever the result is normal: applied in steps of at
+/// most `2^1000` in one direction, so every intermediate lies between `x`
+/// and the result.
+#[inline]
+pub(crate) fn ldexp(mut x: f64, mut n: i32) -> f64 {
+    if n == 0 {
+        return x;
+    }
+    while n != 0 {
+        let step = n.clamp(-1000, 1000);
+        x *= f64::from_bits(((1023 + step) as u64) << 52);
+        n -= step;
+    }
+    x
+}
+
+impl Scale {
+    /// The scale of data whose largest position and velocity components
+    /// are `w` and `z` (in absolute value) under the bound `rbar` (finite,
+    /// positive): the time scale is the larger of `|z| / rbar` and
+    /// `sqrt(|w| / rbar)`.
+    pub(crate) fn of(w: f64, z: f64, rbar: f64) -> Scale {
+        let bound = exponent(rbar);
+        let from_w = (w > 0.0).then(|| (exponent(w) - bound).div_euclid(2));
+        let from_z = (z > 0.0).then(|| exponent(z) - bound);
+        let time = match (from_w, from_z) {
+            (Some(a), Some(b)) => a.max(b),
+            (Some(a), None) | (None, Some(a)) => a,
+            (None, None) => 0,
+        };
+        Scale { bound, time }
+    }
+
+    /// A position in scaled units.
+    pub(crate) fn position(&self, w: f64) -> f64 {
+        ldexp(w, -(self.bound + 2 * self.time))
+    }
+
+    /// A velocity in scaled units.
+    pub(crate) fn velocity(&self, z: f64) -> f64 {
+        ldexp(z, -(self.bound + self.time))
+    }
+
+    /// The bound in scaled units.
+    pub(crate) fn bound(&self, rbar: f64) -> f64 {
+        ldexp(rbar, -self.bound)
+    }
+
+    /// A time in scaled units.
+    pub(crate) fn time(&self, t: f64) -> f64 {
+        ldexp(t, -self.time)
+    }
+
+    /// A scaled time back in seconds.
+    pub(crate) fn time_back(&self, t: f64) -> f64 {
+        ldexp(t, self.time)
+    }
+
+    /// A scaled rate (per unit time) back per second.
+    pub(crate) fn rate_back(&self, p: f64) -> f64 {
+        ldexp(p, -self.time)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ldexp_is_exact_across_the_range() {
+        assert_eq!(ldexp(1.5, 1023), 1.5 * 2f64.powi(1023));
+        assert_eq!(
+            ldexp(1e300, -2000),
+            1e300 * 2f64.powi(-1000) * 2f64.powi(-1000)
+        );
+        assert_eq!(ldexp(1.0, -1074), f64::from_bits(1)); // the least subnormal
+        assert_eq!(ldexp(1.0, 2000), f64::INFINITY);
+        assert_eq!(ldexp(-7.25, 0), -7.25);
+    }
+
+    #[test]
+    fn exponents_of_normals_and_subnormals() {
+        assert_eq!(exponent(f64::MAX), 1023); // log2 rounds it up to 1024
+        for x in [
+            1.0,
+            1.5,
+            2.0,
+            0.75,
+            1e300,
+            1e-300,
+            5e-324,
+            1e-310,
+            f64::MIN_POSITIVE,
+        ] {
+            assert_eq!(exponent(x), x.log2().floor() as i32, "{x:e}");
+            assert_eq!(exponent(-x), exponent(x));
+        }
+    }
+
+    #[test]
+    fn the_scaled_problem_has_unit_bound_and_time_scale() {
+        let s = Scale::of(1e-300, 1e-300, 1e300);
+        let r = s.bound(1e300);
+        assert!((1.0..2.0).contains(&r), "{r}");
+        let w = s.position(1e-300);
+        assert!((0.25..64.0).contains(&w), "{w}");
+    }
+}
