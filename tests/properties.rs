@@ -273,3 +273,27 @@ fn regression_refinement_uses_the_near_null_direction() {
     let v = verify::verify(&s);
     assert!(v.check().is_ok() && v.start_error < 1e-13, "{v:?}");
 }
+
+/// `solve_batch` returns, in input order, exactly what `solve` returns for
+/// each problem, bad problems included (as their own errors).
+#[test]
+fn solve_batch_is_solve_in_parallel() {
+    let mut problems: Vec<_> = tangent::bench::cases(20_000, 5)
+        .into_iter()
+        .map(|(w, z)| (w, z, 2.0))
+        .collect();
+    problems[17].2 = -1.0;
+    problems[4000].0.x = f64::NAN;
+    let batch = tangent::solve_batch(&problems);
+    assert_eq!(batch.len(), problems.len());
+    for (k, ((w, z, r), got)) in problems.iter().zip(&batch).enumerate() {
+        // (Compared as text: an error carrying NaN is not equal to itself.)
+        assert_eq!(
+            format!("{got:?}"),
+            format!("{:?}", solve(w, z, *r)),
+            "problem {k}"
+        );
+    }
+    assert!(batch[17].is_err() && batch[4000].is_err());
+    assert_eq!(batch.iter().filter(|r| r.is_err()).count(), 2);
+}

@@ -9,6 +9,7 @@
 //! [`paper`] holds the paper's own method (five equations, continuation),
 //! kept as the reference path.
 
+mod batch;
 pub mod integrals;
 pub mod one_d;
 pub mod paper;
@@ -19,6 +20,7 @@ use crate::error::{InputError, SolveError};
 use crate::plane::{reduce, Plane, Span};
 use crate::scale::Scale;
 use crate::tolerances;
+pub use batch::{solve_batch, Problem, BATCH_TASK};
 use integrals::Line;
 use nalgebra::{Complex, SVector, Vector2};
 

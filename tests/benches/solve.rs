@@ -49,6 +49,21 @@ fn bench_solve(c: &mut Criterion) {
             BatchSize::SmallInput,
         )
     });
+    // 10^5 problems: one after another, and solve_batch on every core.
+    let many = family("uniform", 100_000);
+    let mut group = c.benchmark_group("solve_3d_100000");
+    group.sample_size(10);
+    group.bench_function("sequential", |b| {
+        b.iter(|| {
+            many.iter()
+                .map(|(w, z, r)| tangent::solve(w, z, *r).map(|s| s.t_final()).unwrap_or(0.0))
+                .sum::<f64>()
+        })
+    });
+    group.bench_function("solve_batch", |b| {
+        b.iter(|| black_box(tangent::solve_batch(black_box(&many))))
+    });
+    group.finish();
     let s = tangent::solve(
         &Vector3::new(1.0, 0.5, -0.2),
         &Vector3::new(-0.3, 0.8, 0.4),
