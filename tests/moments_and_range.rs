@@ -7,7 +7,7 @@ mod common;
 use common::{d, reference_moments};
 use nalgebra::Vector3;
 use tangent::solver::integrals::Line;
-use tangent::{solve, InputError, SolveError};
+use tangent::{solve, solve_slice, InputError, SolveError};
 
 #[test]
 fn closed_form_moments_match_the_reference_over_a_grid_of_p() {
@@ -124,4 +124,31 @@ fn power_of_two_scalings_scale_t_exactly() {
             assert_eq!(tc, t, "c = 2^{n}: {w0:?} {z0:?} {rbar}");
         }
     }
+}
+
+/// 1-D data on and next to the switching curve `w0 = -z0 |z0| / (2 rbar)`,
+/// with `rbar` not a power of two: `T` against the same formula in
+/// double-double from the exact f64 data, to 4 eps relative.
+#[test]
+fn one_d_time_is_forward_accurate_at_the_switching_curve() {
+    use tangent::rng::SplitMix64;
+    let mut g = SplitMix64::new(31);
+    let mut worst = 0.0f64;
+    for k in 0..20_000 {
+        let rbar = g.uniform(0.3, 7.0);
+        let z = g.uniform(-3.0, 3.0);
+        let off = 10f64.powf(g.uniform(-16.0, -3.0)) * if k % 2 == 0 { 1.0 } else { -1.0 };
+        let w = -z * z.abs() / (2.0 * rbar) * (1.0 + off);
+        // Reference: mirror so that z|z|/2 + rbar w >= 0, then
+        // T = (z + 2 sqrt(z^2/2 + rbar w)) / rbar, all in double-double.
+        let side = d(z) * d(z.abs()) * 0.5 + d(rbar) * d(w);
+        let m = if side.hi() >= 0.0 { 1.0 } else { -1.0 };
+        let (wm, zm) = (d(m * w), d(m * z));
+        let q = zm * zm * 0.5 + d(rbar) * wm;
+        let t_ref = ((zm + q.sqrt() * 2.0) / d(rbar)).hi();
+        let t = solve_slice(&[w], &[z], rbar).unwrap().t_final();
+        worst = worst.max((t - t_ref).abs() / t_ref);
+    }
+    println!("1-D at the switching curve: worst relative T error {worst:e}");
+    assert!(worst <= 4.0 * f64::EPSILON, "{worst:e}");
 }

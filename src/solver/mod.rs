@@ -339,7 +339,7 @@ fn solve_scaled<const N: usize>(
             Case::Rest,
         ),
         Span::Line => {
-            let b = one_d::solve(w[0], z[0]);
+            let b = one_d::solve_bound(red.w[0], red.z[0], rbar);
             let e = Vector2::new(b.u_final, 0.0);
             let p = if b.s1 < b.t_final {
                 -e / b.s1

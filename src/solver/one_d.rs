@@ -49,6 +49,39 @@ pub fn solve(x: f64, v: f64) -> BangBang {
     }
 }
 
+/// [`solve`] for `x' = v, v' = u, |u| <= rbar` from the unscaled data.
+/// Dividing `x` and `v` by `rbar` first rounds both, and next to the
+/// switching curve the radicand `v^2/2 + x` cancels what they carry (`T`
+/// was off by up to 2.8e-8 relative); here `v^2 / 2 + rbar x` is formed
+/// with an error-free product and one fused multiply-add, so `T` keeps full
+/// relative accuracy for the data as given. Times are in seconds.
+pub fn solve_bound(x: f64, v: f64, rbar: f64) -> BangBang {
+    if x == 0.0 && v == 0.0 {
+        return solve(0.0, 0.0);
+    }
+    // rbar x = ph + pl exactly.
+    let ph = rbar * x;
+    let pl = rbar.mul_add(x, -ph);
+    let side = v.mul_add(0.5 * v.abs(), ph) + pl;
+    let m = if side >= 0.0 { 1.0 } else { -1.0 };
+    let (v, ph, pl) = (m * v, m * ph, m * pl);
+    let q = (v.mul_add(0.5 * v, ph) + pl).max(0.0);
+    let s = q.sqrt() / rbar;
+    let t_final = v / rbar + 2.0 * s;
+    if s == 0.0 {
+        return BangBang {
+            t_final,
+            s1: t_final,
+            u_final: -m,
+        };
+    }
+    BangBang {
+        t_final,
+        s1: s,
+        u_final: m,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
