@@ -139,8 +139,9 @@ pub enum RobotError {
         roots: Vec<String>,
     },
     /// A joint on the chain has a type the kinematics does not handle
-    /// (floating, planar, spherical, or a mimic joint).
-    #[error("joint `{joint}` has unsupported type {kind}")]
+    /// (floating, planar, spherical), or is a mimic joint (`kind` then
+    /// says so: mimic joints are what is unsupported).
+    #[error("joint `{joint}` on the chain is unsupported: {kind}")]
     UnsupportedJoint {
         /// The joint.
         joint: String,
@@ -236,6 +237,12 @@ pub enum RobotError {
     /// The Cartesian solve failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
+    /// The file is xacro (a macro language over URDF), not URDF.
+    #[error("{path}: this is a xacro file: expand it first with `xacro FILE > FILE.urdf`, then load the .urdf")]
+    Xacro {
+        /// The file (`<string>` when parsed from memory).
+        path: std::path::PathBuf,
+    },
     /// The URDF's XML is nested deeper than the loader reads.
     #[error("{path}: XML nested more than {limit} elements deep")]
     TooDeep {
@@ -290,6 +297,7 @@ impl RobotError {
             RobotError::Solve(e) => e.kind(),
             RobotError::NoFeasibleRbar { .. } => "no_feasible_rbar",
             RobotError::TooDeep { .. } => "too_deep",
+            RobotError::Xacro { .. } => "xacro",
             RobotError::TooLarge { .. } => "too_large",
         }
     }

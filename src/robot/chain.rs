@@ -114,7 +114,10 @@ impl Chain {
                     if let Some(m) = &joint.mimic {
                         return Err(RobotError::UnsupportedJoint {
                             joint: joint.name.clone(),
-                            kind: format!("{} (mimics `{m}`)", joint.kind.name()),
+                            kind: format!(
+                                "mimic joints are not supported (this {} joint mimics `{m}`)",
+                                joint.kind.name()
+                            ),
                         });
                     }
                     joints.push(ChainJoint {
@@ -129,7 +132,7 @@ impl Chain {
                 other => {
                     return Err(RobotError::UnsupportedJoint {
                         joint: joint.name.clone(),
-                        kind: other.name().to_string(),
+                        kind: format!("type {}", other.name()),
                     })
                 }
             }

@@ -19,6 +19,41 @@ use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+/// Something in a model that loads but that the user should know.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum LoadWarning {
+    /// A moving joint's `<limit>` wrote `velocity="0"` or `effort="0"`,
+    /// which exporters use for "not given": read as no bound.
+    LimitNotGiven {
+        /// The joint.
+        joint: String,
+        /// `"velocity"` or `"effort"`.
+        field: &'static str,
+    },
+    /// A revolute or prismatic joint without `lower`/`upper`: URDF's default
+    /// range `[0, 0]` locks it.
+    RangeNotGiven {
+        /// The joint.
+        joint: String,
+    },
+}
+
+impl std::fmt::Display for LoadWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LoadWarning::LimitNotGiven { joint, field } => write!(
+                f,
+                "joint `{joint}`: {field}=\"0\" read as not given (no {field} limit)"
+            ),
+            LoadWarning::RangeNotGiven { joint } => write!(
+                f,
+                "joint `{joint}`: no lower/upper limit: URDF's default range [0, 0] locks it"
+            ),
+        }
+    }
+}
+
 /// Options for loading a model.
 #[derive(Debug, Clone)]
 pub struct LoadOptions {
@@ -75,6 +110,9 @@ pub fn from_str(
     options: &LoadOptions,
 ) -> Result<Robot, RobotError> {
     let shown = source.map_or_else(|| PathBuf::from("<string>"), Path::to_path_buf);
+    if is_xacro(text) {
+        return Err(RobotError::Xacro { path: shown });
+    }
     if xml_depth_exceeds(text, MAX_XML_DEPTH) {
         return Err(RobotError::TooDeep {
             path: shown,
@@ -112,6 +150,7 @@ pub fn from_str(
         });
     }
 
+    let mut warnings = Vec::new();
     let mut joint_names = HashMap::new();
     let mut joints = Vec::with_capacity(urdf.joints.len());
     let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
@@ -141,7 +180,7 @@ pub fn from_str(
             });
         }
         parent_joint[child] = Some(joints.len());
-        joints.push(joint(j, parent, child)?);
+        joints.push(joint(j, parent, child, &mut warnings)?);
     }
 
     // One root, and every link reachable from it (else a cycle).
@@ -183,7 +222,17 @@ pub fn from_str(
         parent_joint,
         source: source.map(Path::to_path_buf),
         link_index,
+        warnings,
     })
+}
+
+/// `true` for xacro input: the `xacro:` namespace, or `$(...)` / `${...}`
+/// substitutions, which plain URDF never contains.
+fn is_xacro(text: &str) -> bool {
+    text.contains("xmlns:xacro")
+        || text.contains("<xacro:")
+        || text.contains("$(")
+        || text.contains("${")
 }
 
 /// `true` when elements nest deeper than `limit` in `text` (comments,
@@ -264,7 +313,12 @@ fn first_bad(p: &urdf_rs::Pose) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-fn joint(j: &urdf_rs::Joint, parent: usize, child: usize) -> Result<Joint, RobotError> {
+fn joint(
+    j: &urdf_rs::Joint,
+    parent: usize,
+    child: usize,
+    warnings: &mut Vec<LoadWarning>,
+) -> Result<Joint, RobotError> {
     let bad = |field: &'static str, value: f64| RobotError::InvalidJoint {
         joint: j.name.clone(),
         field,
@@ -298,6 +352,32 @@ fn joint(j: &urdf_rs::Joint, parent: usize, child: usize) -> Result<Joint, Robot
         Vector3::z_axis()
     };
     let l = &j.limit;
+    // Exporters write velocity="0" and effort="0" for "not given" (a
+    // missing <limit> reads the same way): no bound, with a warning for a
+    // moving joint that wrote it.
+    let mut not_given = |field: &'static str, v: f64| {
+        if v == 0.0 {
+            if moving && j.limit != urdf_rs::JointLimit::default() {
+                warnings.push(LoadWarning::LimitNotGiven {
+                    joint: j.name.clone(),
+                    field,
+                });
+            }
+            f64::INFINITY
+        } else {
+            v
+        }
+    };
+    let velocity = not_given("velocity", l.velocity);
+    let effort = not_given("effort", l.effort);
+    let rates = |velocity: f64, effort: f64| -> Result<[f64; 4], RobotError> {
+        Ok([
+            positive(velocity).ok_or_else(|| bad("velocity limit", l.velocity))?,
+            positive(l.acceleration).ok_or_else(|| bad("acceleration limit", l.acceleration))?,
+            positive(l.jerk).ok_or_else(|| bad("jerk limit", l.jerk))?,
+            nonnegative(effort).ok_or_else(|| bad("effort limit", l.effort))?,
+        ])
+    };
     let limits = match kind {
         JointKind::Revolute | JointKind::Prismatic => {
             if !l.lower.is_finite() {
@@ -309,29 +389,30 @@ fn joint(j: &urdf_rs::Joint, parent: usize, child: usize) -> Result<Joint, Robot
             if !(l.lower <= l.upper) {
                 return Err(bad("range (lower > upper), lower", l.lower));
             }
+            if l.lower == 0.0 && l.upper == 0.0 {
+                warnings.push(LoadWarning::RangeNotGiven {
+                    joint: j.name.clone(),
+                });
+            }
+            let [velocity, acceleration, jerk, effort] = rates(velocity, effort)?;
             Limits {
                 lower: l.lower,
                 upper: l.upper,
-                velocity: positive(l.velocity).ok_or_else(|| bad("velocity limit", l.velocity))?,
-                acceleration: positive(l.acceleration)
-                    .ok_or_else(|| bad("acceleration limit", l.acceleration))?,
-                jerk: positive(l.jerk).ok_or_else(|| bad("jerk limit", l.jerk))?,
-                effort: nonnegative(l.effort).ok_or_else(|| bad("effort limit", l.effort))?,
+                velocity,
+                acceleration,
+                jerk,
+                effort,
             }
         }
         _ => {
-            // No position limits; a missing <limit> leaves velocity 0, which
-            // the URDF spec reads as "not given" for these joint types.
-            let or_inf = |v: f64| if v == 0.0 { f64::INFINITY } else { v };
+            let [velocity, acceleration, jerk, effort] = rates(velocity, effort)?;
             Limits {
                 lower: f64::NEG_INFINITY,
                 upper: f64::INFINITY,
-                velocity: positive(or_inf(l.velocity))
-                    .ok_or_else(|| bad("velocity limit", l.velocity))?,
-                acceleration: positive(l.acceleration)
-                    .ok_or_else(|| bad("acceleration limit", l.acceleration))?,
-                jerk: positive(l.jerk).ok_or_else(|| bad("jerk limit", l.jerk))?,
-                effort: nonnegative(l.effort).ok_or_else(|| bad("effort limit", l.effort))?,
+                velocity,
+                acceleration,
+                jerk,
+                effort,
             }
         }
     };
@@ -396,12 +477,17 @@ fn collision(
             radius: size("radius", *radius)?,
         },
         urdf_rs::Geometry::Mesh { filename, scale } => {
+            // Negative factors mirror the mesh (e.g. a robot's right arm
+            // from its left); zero or non-finite ones are errors.
             let s = scale.map_or([1.0; 3], |s| s.0);
-            let scale = Vector3::new(
-                size("mesh scale", s[0])?,
-                size("mesh scale", s[1])?,
-                size("mesh scale", s[2])?,
-            );
+            let factor = |v: f64| {
+                if v != 0.0 && v.is_finite() {
+                    Ok(v)
+                } else {
+                    Err(bad("mesh scale", v))
+                }
+            };
+            let scale = Vector3::new(factor(s[0])?, factor(s[1])?, factor(s[2])?);
             let path = resolve_mesh(filename, base_dir, options);
             let path = match path {
                 Ok(p) => p,
@@ -420,8 +506,22 @@ fn collision(
     Ok(Collision { origin, shape })
 }
 
+/// The package name a ROS `package.xml` in `dir` declares, if any.
+fn package_name(dir: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(dir.join("package.xml")).ok()?;
+    let doc = roxmltree::Document::parse(&text).ok()?;
+    let name = doc
+        .root_element()
+        .children()
+        .find(|n| n.has_tag_name("name"))?
+        .text()?
+        .trim()
+        .to_string();
+    Some(name)
+}
+
 /// Resolves a URDF mesh file name to an existing path; on failure returns
-/// every candidate that was tried.
+/// every candidate that was tried, each once.
 pub fn resolve_mesh(
     filename: &str,
     base_dir: &Path,
@@ -435,11 +535,32 @@ pub fn resolve_mesh(
                 tried.push(dir.join(rel));
             }
         }
-        for a in base_dir.ancestors() {
+        // The same however the URDF's path was spelled: from the file's
+        // canonical directory up, a directory named NAME or holding a
+        // package.xml that names NAME is the package, and NAME beside any
+        // ancestor is a candidate; then ROS_PACKAGE_PATH.
+        let canonical = base_dir
+            .canonicalize()
+            .unwrap_or_else(|_| base_dir.to_path_buf());
+        for a in canonical.ancestors() {
+            if a.file_name().is_some_and(|f| f == name) || package_name(a).as_deref() == Some(name)
+            {
+                tried.push(a.join(rel));
+            }
             tried.push(a.join(name).join(rel));
+        }
+        if let Some(paths) = std::env::var_os("ROS_PACKAGE_PATH") {
+            for d in std::env::split_paths(&paths) {
+                if package_name(&d).as_deref() == Some(name) {
+                    tried.push(d.join(rel));
+                }
+                tried.push(d.join(name).join(rel));
+            }
         }
         tried.push(base_dir.join(rel));
         tried.push(base_dir.join("..").join(rel));
+        let mut seen = std::collections::HashSet::new();
+        tried.retain(|p| seen.insert(p.clone()));
     } else if let Some(p) = filename.strip_prefix("file://") {
         tried.push(base_dir.join(p));
     } else if filename.contains("://") {

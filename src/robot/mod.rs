@@ -47,7 +47,7 @@ pub mod workspace;
 
 pub use chain::{Chain, ChainJoint, Kinematics};
 pub use ik::{IkOptions, IkSolution, IkStatus, Target};
-pub use load::LoadOptions;
+pub use load::{LoadOptions, LoadWarning};
 pub use motion::{JointTrajectory, LimitKind, LimitReport, Orientation, Violation};
 pub use workspace::Workspace;
 
@@ -204,6 +204,9 @@ pub struct Robot {
     /// The file the model was read from, if any.
     pub source: Option<PathBuf>,
     link_index: HashMap<String, usize>,
+    /// What loaded but deserves a look (e.g. limits written as 0 for "not
+    /// given"); the command line prints these on stderr.
+    pub warnings: Vec<load::LoadWarning>,
 }
 
 impl Robot {
