@@ -337,3 +337,77 @@ fn robot_info_reports_the_chain_and_a_certified_workspace() {
     // 24 of the 26 surface probes that are not along the plane's normal.
     assert_eq!(ball["certified_points"], 256 + 1 + 24);
 }
+
+/// A model whose meshes live in a ROS package found through
+/// `ROS_PACKAGE_PATH`, with exporter-style zero limits: it loads, each
+/// warning is one line on stderr, and a xacro file is refused with the
+/// command to expand it.
+#[test]
+fn ros_package_path_warnings_and_xacro_through_the_cli() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = std::env::temp_dir().join(format!("tangent-cli-pkg-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("pkgs/arm_description/meshes")).unwrap();
+    std::fs::create_dir_all(dir.join("elsewhere")).unwrap();
+    std::fs::copy(
+        format!("{root}/robots/panda/meshes/collision/link1.stl"),
+        dir.join("pkgs/arm_description/meshes/m.stl"),
+    )
+    .unwrap();
+    let urdf = dir.join("elsewhere/arm.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="arm"><link name="a"/>
+          <link name="b"><collision><geometry><mesh filename="package://arm_description/meshes/m.stl"/></geometry></collision></link>
+          <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+            <limit lower="-1" upper="1" effort="0" velocity="0"/></joint></robot>"#,
+    )
+    .unwrap();
+    let run = |path: &std::path::Path, ros: Option<&std::path::Path>| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_tangent"));
+        c.args([
+            "robot",
+            "info",
+            &path.display().to_string(),
+            "--samples",
+            "1000",
+        ]);
+        c.env_remove("ROS_PACKAGE_PATH");
+        if let Some(r) = ros {
+            c.env("ROS_PACKAGE_PATH", r);
+        }
+        let out = c.output().unwrap();
+        (
+            out.status.code().unwrap(),
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let (code, err) = run(&urdf, None);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("arm_description"), "{err}");
+    let (code, err) = run(&urdf, Some(&dir.join("pkgs")));
+    assert_eq!(code, 0, "{err}");
+    let warnings: Vec<&str> = err.lines().collect();
+    assert_eq!(warnings.len(), 2, "{err}");
+    assert!(
+        warnings.iter().all(|w| w.starts_with("tangent: warning: ")),
+        "{err}"
+    );
+    assert!(
+        warnings[0].contains(r#"velocity="0" read as not given"#),
+        "{err}"
+    );
+    let xacro = dir.join("elsewhere/arm.urdf.xacro");
+    std::fs::write(
+        &xacro,
+        r#"<robot name="arm" xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="a"/></robot>"#,
+    )
+    .unwrap();
+    let (code, err) = run(&xacro, None);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("this is a xacro file") && err.contains("xacro FILE > FILE.urdf"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -127,7 +127,7 @@ fn unsupported_joints_fail_when_they_are_on_the_chain() {
     .unwrap();
     let e = r.chain("a", "b").unwrap_err();
     assert!(
-        matches!(&e, RobotError::UnsupportedJoint { joint, kind } if joint == "f" && kind == "floating"),
+        matches!(&e, RobotError::UnsupportedJoint { joint, kind } if joint == "f" && kind == "type floating"),
         "{e}"
     );
     let mimic = r#"<robot name="t"><link name="a"/><link name="b"/><link name="c"/>
@@ -137,6 +137,12 @@ fn unsupported_joints_fail_when_they_are_on_the_chain() {
         <limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j1"/></joint></robot>"#;
     let e = load(mimic).unwrap().chain("a", "c").unwrap_err();
     assert_eq!(e.kind(), "unsupported_joint");
+    // The message says that the mimic is what is unsupported.
+    assert!(
+        e.to_string().contains("mimic joints are not supported")
+            && e.to_string().contains("mimics `j1`"),
+        "{e}"
+    );
     // Base below the tip is not a chain.
     let r = load(&revolute(
         r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#,
@@ -152,10 +158,6 @@ fn invalid_numbers_are_rejected_with_the_value() {
         (
             r#"<limit lower="1" upper="-1" effort="1" velocity="1"/>"#,
             "range",
-        ),
-        (
-            r#"<limit lower="-1" upper="1" effort="1" velocity="0"/>"#,
-            "velocity",
         ),
         (
             r#"<limit lower="-1" upper="1" effort="1" velocity="-2"/>"#,
@@ -375,4 +377,184 @@ fn panda_collision_meshes_resolve_and_sit_in_their_link_frames() {
             );
         }
     }
+}
+
+/// What real files contain: exporters' zero limits, missing ranges and
+/// axes, xacro input, mirrored meshes.
+#[test]
+fn zero_limits_mean_not_given_and_warn() {
+    use tangent::robot::LoadWarning;
+    for kind in ["revolute", "prismatic", "continuous"] {
+        let r = load(&two_links(&format!(
+            r#"<joint name="j" type="{kind}"><parent link="a"/><child link="b"/>
+               <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="0" velocity="0"/></joint>"#
+        )))
+        .unwrap();
+        let l = r.chain("a", "b").unwrap().joints()[0].limits;
+        assert!(
+            l.velocity.is_infinite() && l.effort.is_infinite(),
+            "{kind}: {l:?}"
+        );
+        assert_eq!(
+            r.warnings,
+            vec![
+                LoadWarning::LimitNotGiven {
+                    joint: "j".into(),
+                    field: "velocity"
+                },
+                LoadWarning::LimitNotGiven {
+                    joint: "j".into(),
+                    field: "effort"
+                },
+            ],
+            "{kind}"
+        );
+        assert!(r.warnings[0]
+            .to_string()
+            .contains(r#"velocity="0" read as not given"#));
+    }
+    // A revolute joint without lower/upper: URDF's [0, 0], with a warning.
+    let r = load(&revolute(r#"<limit effort="1" velocity="1"/>"#)).unwrap();
+    let l = r.chain("a", "b").unwrap().joints()[0].limits;
+    assert_eq!((l.lower, l.upper), (0.0, 0.0));
+    assert_eq!(
+        r.warnings,
+        vec![LoadWarning::RangeNotGiven { joint: "j".into() }]
+    );
+    // A limit that is given is not warned about.
+    let r = load(&revolute(
+        r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#,
+    ))
+    .unwrap();
+    assert!(r.warnings.is_empty());
+}
+
+#[test]
+fn a_missing_axis_is_x_and_a_zero_axis_is_an_error() {
+    let r = load(&two_links(
+        r#"<joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint>"#,
+    ))
+    .unwrap();
+    let axis = r.chain("a", "b").unwrap().joints()[0].axis;
+    assert_eq!(axis.into_inner(), nalgebra::Vector3::x());
+    let e = load(&two_links(
+        r#"<joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+           <axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+    ))
+    .unwrap_err();
+    assert!(
+        matches!(&e, RobotError::InvalidJoint { joint, field, .. } if joint == "j" && *field == "axis length"),
+        "{e}"
+    );
+}
+
+#[test]
+fn xacro_input_says_to_expand_it() {
+    for text in [
+        r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="a"/></robot>"#,
+        r#"<robot name="r"><xacro:include filename="arm.xacro"/><link name="a"/></robot>"#,
+        r#"<robot name="r"><link name="a"><visual><geometry><mesh filename="$(find pkg)/m.stl"/></geometry></visual></link></robot>"#,
+    ] {
+        let e = load(text).unwrap_err();
+        assert_eq!(e.kind(), "xacro", "{text}");
+        assert!(e.to_string().contains("xacro FILE > FILE.urdf"), "{e}");
+    }
+}
+
+#[test]
+fn negative_mesh_scale_mirrors_the_mesh() {
+    use tangent::collision::{mesh, MeshMode};
+    let root = env!("CARGO_MANIFEST_DIR");
+    let stl = PathBuf::from(format!("{root}/robots/panda/meshes/collision/link1.stl"));
+    let r = Robot::from_urdf_str(
+        &format!(
+            r#"<robot name="m"><link name="a"><collision><geometry>
+            <mesh filename="{}" scale="-1 1 1"/></geometry></collision></link></robot>"#,
+            stl.display()
+        ),
+        Path::new("/"),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let Shape::Mesh { scale, .. } = &r.links[0].collisions[0].shape else {
+        panic!("a mesh")
+    };
+    assert_eq!(scale.x, -1.0);
+    // Mirrored in x: the bounding box's x range flips, for hulls and
+    // triangle meshes alike, and the volume is the same. (The triangle
+    // mesh's faces are also reversed so that they keep pointing outwards;
+    // parry's mass properties do not depend on it, so this does not test
+    // that.)
+    for mode in [MeshMode::ConvexHull, MeshMode::TriMesh] {
+        let plain = mesh(&stl, &nalgebra::Vector3::new(1.0, 1.0, 1.0), mode).unwrap();
+        let mirror = mesh(&stl, &nalgebra::Vector3::new(-1.0, 1.0, 1.0), mode).unwrap();
+        let (a, b) = (plain.compute_local_aabb(), mirror.compute_local_aabb());
+        assert!((a.mins.x + b.maxs.x).abs() < 1e-6 && (a.maxs.x + b.mins.x).abs() < 1e-6);
+        assert!((a.mins.y - b.mins.y).abs() < 1e-6 && (a.maxs.z - b.maxs.z).abs() < 1e-6);
+        if mode == MeshMode::ConvexHull {
+            assert!(
+                (plain.mass_properties(1.0).mass() - mirror.mass_properties(1.0).mass()).abs()
+                    < 1e-9
+            );
+        }
+    }
+}
+
+#[test]
+fn packages_resolve_however_the_urdf_path_is_spelled() {
+    // target/<tmp>/desc/{package.xml naming `my_arm`, urdf/r.urdf, meshes/m.stl}
+    let root = env!("CARGO_MANIFEST_DIR");
+    let tmp = format!("target/tangent-pkg-{}", std::process::id());
+    let base = PathBuf::from(root).join(&tmp);
+    std::fs::create_dir_all(base.join("desc/urdf")).unwrap();
+    std::fs::create_dir_all(base.join("desc/meshes")).unwrap();
+    std::fs::write(
+        base.join("desc/package.xml"),
+        "<?xml version=\"1.0\"?><package format=\"2\"><name>my_arm</name></package>",
+    )
+    .unwrap();
+    std::fs::copy(
+        format!("{root}/robots/panda/meshes/collision/link1.stl"),
+        base.join("desc/meshes/m.stl"),
+    )
+    .unwrap();
+    std::fs::write(
+        base.join("desc/urdf/r.urdf"),
+        r#"<robot name="m"><link name="a"><collision><geometry>
+           <mesh filename="package://my_arm/meshes/m.stl"/></geometry></collision></link></robot>"#,
+    )
+    .unwrap();
+    let want = base.join("desc/meshes/m.stl").canonicalize().unwrap();
+    for spelling in [
+        base.join("desc/urdf/r.urdf"),
+        PathBuf::from(root)
+            .join(&tmp)
+            .join("desc/urdf/../urdf/r.urdf"),
+        PathBuf::from(format!("{tmp}/desc/urdf/r.urdf")),
+        PathBuf::from(format!("./{tmp}/desc/urdf/r.urdf")),
+    ] {
+        // Relative spellings are relative to the test's working directory,
+        // the crate root.
+        let r =
+            Robot::from_file(&spelling).unwrap_or_else(|e| panic!("{}: {e}", spelling.display()));
+        let Shape::Mesh { path, .. } = &r.links[0].collisions[0].shape else {
+            panic!("a mesh")
+        };
+        assert_eq!(path.canonicalize().unwrap(), want, "{}", spelling.display());
+    }
+    // A package that is nowhere: the error lists each candidate once.
+    std::fs::write(
+        base.join("desc/urdf/missing.urdf"),
+        r#"<robot name="m"><link name="a"><collision><geometry>
+           <mesh filename="package://nowhere/m.stl"/></geometry></collision></link></robot>"#,
+    )
+    .unwrap();
+    let e = Robot::from_file(base.join("desc/urdf/missing.urdf")).unwrap_err();
+    let RobotError::MissingMesh { tried, .. } = &e else {
+        panic!("{e}")
+    };
+    let unique: std::collections::HashSet<_> = tried.iter().collect();
+    assert_eq!(unique.len(), tried.len(), "{tried:?}");
+    assert_eq!(e.to_string().lines().count(), 1, "{e}");
+    std::fs::remove_dir_all(&base).unwrap();
 }

@@ -75,6 +75,7 @@ pub(super) fn run(file: &Path, out: Option<&Path>) -> Result<u8, CliError> {
     let clock = Instant::now();
     let plan = PlanFile::read(file)?;
     let planner = plan.planner()?;
+    super::robot::warn_about(&plan.robot, planner.robot());
     let mut last = Instant::now();
     let mut progress = |p: &crate::planner::SearchProgress| {
         if last.elapsed().as_millis() >= 500 {

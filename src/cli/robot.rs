@@ -18,6 +18,13 @@ use serde_json::{json, Value};
 use std::io::Write;
 use std::path::Path;
 
+/// Prints the model's load warnings on stderr, one line each.
+pub fn warn_about(urdf: &Path, robot: &Robot) {
+    for w in &robot.warnings {
+        eprintln!("tangent: warning: {}: {w}", urdf.display());
+    }
+}
+
 /// Loads the model and the chain from `base` (default: the root) to `tip`
 /// (default: the deepest leaf).
 pub fn load_chain(
@@ -26,6 +33,7 @@ pub fn load_chain(
     tip: Option<&str>,
 ) -> Result<(Robot, Chain), CliError> {
     let robot = Robot::from_file(urdf)?;
+    warn_about(urdf, &robot);
     let base = base.unwrap_or(robot.root_name()).to_string();
     let tip = match tip {
         Some(t) => t.to_string(),

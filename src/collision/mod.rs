@@ -52,5 +52,5 @@ pub use path::{
     PathReport, PathStatus,
 };
 pub use scene::{Obstacle, ObstacleShape, Scene};
-pub use shape::MeshMode;
+pub use shape::{mesh, MeshMode};
 pub use srdf::{DisabledPair, Srdf, SrdfOptions};
