@@ -19,34 +19,7 @@ pub struct BangBang {
 /// `S^2` is formed with one rounding (fused multiply-add), so states on or
 /// next to the switching surface keep full relative accuracy in `T`.
 pub fn solve(x: f64, v: f64) -> BangBang {
-    if x == 0.0 && v == 0.0 {
-        return BangBang {
-            t_final: 0.0,
-            s1: 0.0,
-            u_final: 1.0,
-        };
-    }
-    let m = if v.mul_add(0.5 * v.abs(), x) >= 0.0 {
-        1.0
-    } else {
-        -1.0
-    };
-    let (x, v) = (m * x, m * v);
-    let s = v.mul_add(0.5 * v, x).max(0.0).sqrt();
-    let t_final = v + 2.0 * s;
-    if s == 0.0 {
-        // On the switching surface moving towards the origin: constant braking.
-        return BangBang {
-            t_final,
-            s1: t_final,
-            u_final: -m,
-        };
-    }
-    BangBang {
-        t_final,
-        s1: s,
-        u_final: m,
-    }
+    solve_bound(x, v, 1.0)
 }
 
 /// [`solve`] for `x' = v, v' = u, |u| <= rbar` from the unscaled data.
@@ -57,7 +30,11 @@ pub fn solve(x: f64, v: f64) -> BangBang {
 /// relative accuracy for the data as given. Times are in seconds.
 pub fn solve_bound(x: f64, v: f64, rbar: f64) -> BangBang {
     if x == 0.0 && v == 0.0 {
-        return solve(0.0, 0.0);
+        return BangBang {
+            t_final: 0.0,
+            s1: 0.0,
+            u_final: 1.0,
+        };
     }
     // rbar x = ph + pl exactly.
     let ph = rbar * x;
@@ -69,6 +46,7 @@ pub fn solve_bound(x: f64, v: f64, rbar: f64) -> BangBang {
     let s = q.sqrt() / rbar;
     let t_final = v / rbar + 2.0 * s;
     if s == 0.0 {
+        // On the switching surface moving towards the origin: constant braking.
         return BangBang {
             t_final,
             s1: t_final,
