@@ -558,3 +558,36 @@ fn packages_resolve_however_the_urdf_path_is_spelled() {
     assert_eq!(e.to_string().lines().count(), 1, "{e}");
     std::fs::remove_dir_all(&base).unwrap();
 }
+
+/// `MissingMeshes::Skip` drops the collision elements whose mesh is not
+/// found, keeps the others, and says how many in one warning.
+#[test]
+fn missing_meshes_can_be_skipped_with_a_warning() {
+    use tangent::robot::{LoadWarning, MissingMeshes};
+    let text = r#"<robot name="m"><link name="a"><collision><geometry>
+        <mesh filename="package://gone/one.stl"/></geometry></collision>
+        <collision><geometry><sphere radius="0.1"/></geometry></collision>
+        <collision><geometry><mesh filename="two.stl"/></geometry></collision></link></robot>"#;
+    let e = load(text).unwrap_err();
+    assert_eq!(e.kind(), "missing_mesh");
+    let skip = LoadOptions {
+        missing_meshes: MissingMeshes::Skip,
+        ..LoadOptions::default()
+    };
+    let r = Robot::from_urdf_str(text, Path::new("/nonexistent"), &skip).unwrap();
+    assert_eq!(r.links[0].collisions.len(), 1);
+    assert!(matches!(
+        r.links[0].collisions[0].shape,
+        Shape::Sphere { .. }
+    ));
+    assert_eq!(
+        r.warnings,
+        vec![LoadWarning::MeshesSkipped {
+            count: 2,
+            first: "package://gone/one.stl".into()
+        }]
+    );
+    assert!(r.warnings[0]
+        .to_string()
+        .starts_with("2 collision element(s) skipped"));
+}

@@ -37,6 +37,14 @@ pub enum LoadWarning {
         /// The joint.
         joint: String,
     },
+    /// Collision elements whose mesh was not found were dropped
+    /// ([`MissingMeshes::Skip`]).
+    MeshesSkipped {
+        /// How many.
+        count: usize,
+        /// The first one's file name as written.
+        first: String,
+    },
 }
 
 impl std::fmt::Display for LoadWarning {
@@ -46,6 +54,10 @@ impl std::fmt::Display for LoadWarning {
                 f,
                 "joint `{joint}`: {field}=\"0\" read as not given (no {field} limit)"
             ),
+            LoadWarning::MeshesSkipped { count, first } => write!(
+                f,
+                "{count} collision element(s) skipped: mesh not found (the first: `{first}`)"
+            ),
             LoadWarning::RangeNotGiven { joint } => write!(
                 f,
                 "joint `{joint}`: no lower/upper limit: URDF's default range [0, 0] locks it"
@@ -54,13 +66,27 @@ impl std::fmt::Display for LoadWarning {
     }
 }
 
+/// What to do with a collision mesh whose file is not found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum MissingMeshes {
+    /// A [`RobotError::MissingMesh`] naming the paths tried (the default).
+    #[default]
+    Error,
+    /// Drop that collision element, with a [`LoadWarning::MeshesSkipped`].
+    Skip,
+}
+
 /// Options for loading a model.
 #[derive(Debug, Clone)]
 pub struct LoadOptions {
     /// Directories of ROS packages, by package name, for `package://` paths.
     pub packages: Vec<(String, PathBuf)>,
-    /// Check that every mesh file exists (default `true`).
+    /// Check that every mesh file exists (default `true`); `false` keeps an
+    /// unresolved path as written, for models used without their geometry.
     pub check_meshes: bool,
+    /// What a mesh that is not found does when they are checked.
+    pub missing_meshes: MissingMeshes,
 }
 
 impl Default for LoadOptions {
@@ -68,6 +94,7 @@ impl Default for LoadOptions {
         LoadOptions {
             packages: Vec::new(),
             check_meshes: true,
+            missing_meshes: MissingMeshes::Error,
         }
     }
 }
@@ -124,6 +151,8 @@ pub fn from_str(
         message: one_line(&e.to_string()),
     })?;
 
+    let mut warnings = Vec::new();
+    let mut skipped: Vec<String> = Vec::new();
     let mut link_index = HashMap::new();
     let mut links = Vec::with_capacity(urdf.links.len());
     for l in &urdf.links {
@@ -133,11 +162,13 @@ pub fn from_str(
                 name: l.name.clone(),
             });
         }
-        let collisions = l
-            .collision
-            .iter()
-            .map(|c| collision(&l.name, c, base_dir, options))
-            .collect::<Result<Vec<_>, _>>()?;
+        let mut collisions = Vec::with_capacity(l.collision.len());
+        for c in &l.collision {
+            match collision(&l.name, c, base_dir, options)? {
+                Ok(c) => collisions.push(c),
+                Err(filename) => skipped.push(filename),
+            }
+        }
         links.push(Link {
             name: l.name.clone(),
             collisions,
@@ -150,7 +181,12 @@ pub fn from_str(
         });
     }
 
-    let mut warnings = Vec::new();
+    if let Some(first) = skipped.first() {
+        warnings.push(LoadWarning::MeshesSkipped {
+            count: skipped.len(),
+            first: first.clone(),
+        });
+    }
     let mut joint_names = HashMap::new();
     let mut joints = Vec::with_capacity(urdf.joints.len());
     let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
@@ -438,12 +474,14 @@ fn nonnegative(v: f64) -> Option<f64> {
     (v >= 0.0).then_some(v)
 }
 
+/// One collision element, or (under [`MissingMeshes::Skip`]) the file name
+/// of a mesh that was not found.
 fn collision(
     link: &str,
     c: &urdf_rs::Collision,
     base_dir: &Path,
     options: &LoadOptions,
-) -> Result<Collision, RobotError> {
+) -> Result<Result<Collision, String>, RobotError> {
     let bad = |field: &'static str, value: f64| RobotError::InvalidGeometry {
         link: link.to_string(),
         field,
@@ -491,6 +529,9 @@ fn collision(
             let path = resolve_mesh(filename, base_dir, options);
             let path = match path {
                 Ok(p) => p,
+                Err(_) if options.check_meshes && options.missing_meshes == MissingMeshes::Skip => {
+                    return Ok(Err(filename.clone()));
+                }
                 Err(tried) if options.check_meshes => {
                     return Err(RobotError::MissingMesh {
                         link: link.to_string(),
@@ -503,7 +544,7 @@ fn collision(
             Shape::Mesh { path, scale }
         }
     };
-    Ok(Collision { origin, shape })
+    Ok(Ok(Collision { origin, shape }))
 }
 
 /// The package name a ROS `package.xml` in `dir` declares, if any.

@@ -47,7 +47,7 @@ pub mod workspace;
 
 pub use chain::{Chain, ChainJoint, Kinematics};
 pub use ik::{IkOptions, IkSolution, IkStatus, Target};
-pub use load::{LoadOptions, LoadWarning};
+pub use load::{LoadOptions, LoadWarning, MissingMeshes};
 pub use motion::{JointTrajectory, LimitKind, LimitReport, Orientation, Violation};
 pub use workspace::Workspace;
 
