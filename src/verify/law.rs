@@ -120,6 +120,10 @@ pub struct Check {
 pub struct Certificate {
     /// Every check, in a fixed order.
     pub checks: Vec<Check>,
+    /// The largest 1-D projection bound found (s), a lower bound on `T`.
+    pub lower_bound: f64,
+    /// The stop-then-go time (s), an upper bound on `T`.
+    pub upper_bound: f64,
 }
 
 impl Certificate {
@@ -189,7 +193,7 @@ fn sqrt_slack(v: f64, q: f64, size: f64) -> f64 {
 /// projected data, and that time (rbar = `rbar`): a coarse scan of 256
 /// directions, then a golden-section refinement. Any value is a valid
 /// lower bound on `T`.
-pub(crate) fn best_projection(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> (f64, f64) {
+fn best_projection(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> (f64, f64) {
     let t1 = |phi: f64| {
         let d = Vector2::new(phi.cos(), phi.sin());
         one_d::solve(d.dot(&w) / rbar, d.dot(&z) / rbar).t_final
@@ -318,6 +322,7 @@ pub fn certify(claim: &Claim<'_>) -> Result<Certificate, ClaimError> {
         return Err(ClaimError::InvalidTime(claim.t_final));
     }
     let scaled = Scaled::of(claim);
+    let scale = scaled.scale;
     let claim = &scaled.claim();
     let (tf, rbar) = (claim.t_final, claim.rbar);
     let scaled = |v: &[f64]| -> Vec<f64> { v.iter().map(|x| x / rbar).collect() };
@@ -361,7 +366,11 @@ pub fn certify(claim: &Claim<'_>) -> Result<Certificate, ClaimError> {
             turn <= std::f64::consts::PI
         },
     });
-    Ok(Certificate { checks })
+    Ok(Certificate {
+        checks,
+        lower_bound: scale.time_back(lb),
+        upper_bound: scale.time_back(ub),
+    })
 }
 
 /// Total turn of the direction of `a + b t` over `[0, T]`: pi when the line

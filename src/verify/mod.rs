@@ -31,7 +31,7 @@ pub mod quadrature;
 use crate::scale::Scale;
 use crate::solver::{Case, Solution};
 use crate::tolerances;
-use nalgebra::{SVector, Vector2};
+use nalgebra::SVector;
 
 /// Residuals of a solution (all dimensionless) and its certificate.
 #[derive(Debug, Clone, PartialEq)]
@@ -123,40 +123,20 @@ impl Verification {
     }
 }
 
-/// Largest 1-D projection bound over directions in the plane of the motion:
-/// for every unit `d`, `T >= T1(d.w0, d.z0; rbar)` since `|d.r| <= rbar`.
-/// A coarse scan and a golden-section refinement; any value found is a valid
-/// lower bound.
-pub fn projection_lower_bound(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> f64 {
-    law::best_projection(w, z, rbar).1
-}
-
-/// Stop-then-go time: brake to rest, then a rest-to-rest 1-D move.
-pub fn stop_then_go_bound(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> f64 {
-    let nz = z.norm();
-    let stop = w + z * (nz / (2.0 * rbar));
-    nz / rbar + 2.0 * (stop.norm() / rbar).sqrt()
-}
-
 /// Recomputes every residual of the solution and certifies its `T` and law.
 pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
     let law = sol.law;
     let (tf, rbar) = (law.t_final, law.rbar);
     let w = sol.plane.project(&sol.w0);
     let z = sol.plane.project(&sol.z0);
-    // The bounds in units where rbar and the time scale are near 1.
-    let scale = Scale::of(w.amax(), z.amax(), rbar);
-    let (ws, zs, rs) = (
-        w.map(|x| scale.position(x)),
-        z.map(|x| scale.velocity(x)),
-        scale.bound(rbar),
-    );
-    let lower_bound = scale.time_back(projection_lower_bound(ws, zs, rs));
-    let upper_bound = scale.time_back(stop_then_go_bound(ws, zs, rs));
     let bang_bang = matches!(sol.case, Case::BangBang(_));
     let switching_distance = if matches!(sol.case, Case::Planar { .. }) {
-        // J = z conj(w) / |w|^(3/2) in the problem scaled to rbar = 1.
-        let (ws, zs) = (ws / rs, zs / rs);
+        // J = z conj(w) / |w|^(3/2) in the problem scaled to rbar = 1, in
+        // units where the time scale is near 1.
+        let scale = Scale::of(w.amax(), z.amax(), rbar);
+        let rs = scale.bound(rbar);
+        let ws = w.map(|x| scale.position(x) / rs);
+        let zs = z.map(|x| scale.velocity(x) / rs);
         let k = ws.norm().powf(1.5);
         let j = (zs.x * ws.x + zs.y * ws.y, zs.y * ws.x - zs.x * ws.y);
         ((j.0 / k + std::f64::consts::SQRT_2).powi(2) + (j.1 / k).powi(2)).sqrt()
@@ -172,7 +152,12 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
         a: a.as_slice(),
         b: b.as_slice(),
     };
-    let certificate = law::certify(&claim).unwrap_or(law::Certificate { checks: Vec::new() });
+    let certificate = law::certify(&claim).unwrap_or(law::Certificate {
+        checks: Vec::new(),
+        lower_bound: f64::NAN,
+        upper_bound: f64::NAN,
+    });
+    let (lower_bound, upper_bound) = (certificate.lower_bound, certificate.upper_bound);
     let from = |name: &str| certificate.get(name).map_or(f64::INFINITY, |c| c.value);
     let (end_error, turn) = (from("end_state"), from("turn"));
     if tf == 0.0 {
