@@ -376,9 +376,9 @@ fn solve_scaled<const N: usize>(
             // bang-bang the shape is steep in the unknowns, so their rounding
             // leaves T off by up to 160 eps; anywhere the shape equations
             // failed, the state equations get a try too.
-            let near_bang_bang =
-                c.p[1] * c.p[1] < tolerances::NEAR_BANG_BANG * (c.p[0] * c.p[0] + c.p[1] * c.p[1]);
-            if (nrm(g) < tolerances::STATE_REFINEMENT_BELOW || !c.converged || near_bang_bang)
+            if (nrm(g) < tolerances::STATE_REFINEMENT_BELOW
+                || !c.converged
+                || planar::near_bang_bang(c.p))
                 && t_final.is_finite()
             {
                 // More iterations when the shape equations did not converge.

@@ -113,6 +113,13 @@ fn cx(v: V2) -> C64 {
     C64::new(v[0], v[1])
 }
 
+/// `true` when the costate line `e + P sigma` passes close to the origin
+/// ([`tolerances::NEAR_BANG_BANG`]).
+#[inline]
+pub(crate) fn near_bang_bang(p: V2) -> bool {
+    p[1] * p[1] < tolerances::NEAR_BANG_BANG * (p[0] * p[0] + p[1] * p[1])
+}
+
 /// Evaluates `G = J(P) + sqrt 2` and its Jacobian in `(xi, eta)`.
 pub(crate) fn eval(shape: Shape) -> Eval {
     let geo = shape.geometry();
@@ -230,8 +237,7 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
         };
         // Near bang-bang (the costate line passing close to the origin) the
         // moments curve sharply in P, so the first-order correction is not enough.
-        let regular = ev.p[1] * ev.p[1]
-            > tolerances::NEAR_BANG_BANG * (ev.p[0] * ev.p[0] + ev.p[1] * ev.p[1]);
+        let regular = !near_bang_bang(ev.p);
         if rn < tolerances::NEWTON_FINAL_STEP
             && regular
             && gd_norm > 1e-3
