@@ -145,26 +145,20 @@ fn malformed_claims_are_errors() {
         "non_finite"
     );
     // T = 0 certifies only data at rest at the goal.
-    assert!(certify(&Claim {
-        w0: &[0.0],
-        z0: &[0.0],
-        rbar: 1.0,
-        t_final: 0.0,
-        a: &[1.0],
-        b: &[0.0]
-    })
-    .unwrap()
-    .ok());
-    assert!(!certify(&Claim {
-        w0: &[1e-300],
-        z0: &[0.0],
-        rbar: 1.0,
-        t_final: 0.0,
-        a: &[1.0],
-        b: &[0.0]
-    })
-    .unwrap()
-    .ok());
+    let at_time_zero = |w: f64| {
+        certify(&Claim {
+            w0: &[w],
+            z0: &[0.0],
+            rbar: 1.0,
+            t_final: 0.0,
+            a: &[1.0],
+            b: &[0.0],
+        })
+        .unwrap()
+        .ok()
+    };
+    assert!(at_time_zero(0.0));
+    assert!(!at_time_zero(1e-300));
 }
 
 /// The same mutations through `verify::verify`: a solution whose `T`, law

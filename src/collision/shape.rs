@@ -94,7 +94,11 @@ pub fn mesh(
     let mut indices: Vec<[u32; 3]> = Vec::new();
     // A mirroring scale (odd number of negative factors) turns the faces
     // inside out: keep them outward by reversing each triangle.
-    let mirrored = scale.x * scale.y * scale.z < 0.0;
+    let (second, third) = if scale.x * scale.y * scale.z < 0.0 {
+        (2, 1)
+    } else {
+        (1, 2)
+    };
     for m in &scene.meshes {
         let base = vertices.len() as u32;
         for v in &m.vertices {
@@ -112,11 +116,7 @@ pub fn mesh(
             if f.iter().any(|&i| i as usize >= m.vertices.len()) {
                 return Err(bad("a face names a vertex that does not exist".into()));
             }
-            indices.push(if mirrored {
-                [base + f[0], base + f[2], base + f[1]]
-            } else {
-                [base + f[0], base + f[1], base + f[2]]
-            });
+            indices.push([base + f[0], base + f[second], base + f[third]]);
         }
     }
     if indices.is_empty() {

@@ -257,8 +257,7 @@ impl Workspace {
             let mut failed = false;
             let probes = probe_points(&center, radius, first_axis, normal.as_ref());
             let random = (0..options.certify_points)
-                .map(|_| center + random_in_ball(&mut rng, normal.as_ref()) * radius)
-                .collect::<Vec<_>>();
+                .map(|_| center + random_in_ball(&mut rng, normal.as_ref()) * radius);
             for p in probes.into_iter().chain(random) {
                 let sol = ik::solve(chain, &Target::Position(p), None, &ik_options)?;
                 if sol.status == IkStatus::Converged {
