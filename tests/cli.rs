@@ -362,7 +362,7 @@ fn ros_package_path_warnings_and_xacro_through_the_cli() {
             <limit lower="-1" upper="1" effort="0" velocity="0"/></joint></robot>"#,
     )
     .unwrap();
-    let run = |path: &std::path::Path, ros: Option<&std::path::Path>| {
+    let run_with = |path: &std::path::Path, ros: Option<&std::path::Path>, extra: &[&str]| {
         let mut c = Command::new(env!("CARGO_BIN_EXE_tangent"));
         c.args([
             "robot",
@@ -371,6 +371,7 @@ fn ros_package_path_warnings_and_xacro_through_the_cli() {
             "--samples",
             "1000",
         ]);
+        c.args(extra);
         c.env_remove("ROS_PACKAGE_PATH");
         if let Some(r) = ros {
             c.env("ROS_PACKAGE_PATH", r);
@@ -381,10 +382,68 @@ fn ros_package_path_warnings_and_xacro_through_the_cli() {
             String::from_utf8(out.stderr).unwrap(),
         )
     };
+    let run = |path: &std::path::Path, ros: Option<&std::path::Path>| run_with(path, ros, &[]);
     let (code, err) = run(&urdf, None);
     assert_eq!(code, 2, "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("arm_description"), "{err}");
+    // --package maps the name to a directory, whatever the URDF's place.
+    let pkg = format!(
+        "arm_description={}",
+        dir.join("pkgs/arm_description").display()
+    );
+    let (code, err) = run_with(&urdf, None, &["--package", &pkg]);
+    assert_eq!(code, 0, "{err}");
+    // --missing-meshes skip: loads, one warning with the count and the name.
+    let (code, err) = run_with(&urdf, None, &["--missing-meshes", "skip"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.lines().any(|l| l.starts_with("tangent: warning: ")
+            && l.contains("1 collision element(s) skipped")
+            && l.contains("package://arm_description/meshes/m.stl")),
+        "{err}"
+    );
+    // Bad values are usage errors on one line.
+    for extra in [
+        &["--package", "arm_description"][..],
+        &["--package", "=x"],
+        &["--package", "arm_description=/no/such/dir"],
+        &["--missing-meshes", "maybe"],
+    ] {
+        let (code, err) = run_with(&urdf, None, extra);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(err.contains("--package") || err.contains("maybe"), "{err}");
+    }
+    // A plan file says the same with "packages" and "missing_meshes".
+    let plan = |extra: &str| {
+        let file = dir.join("elsewhere/plan.json");
+        std::fs::write(
+            &file,
+            format!(
+                r#"{{"robot": "arm.urdf", "start": {{"q": [0]}}, "goal": {{"position": [0, 0, 0], "orientation": "free"}}{extra}}}"#
+            ),
+        )
+        .unwrap();
+        let mut c = Command::new(env!("CARGO_BIN_EXE_tangent"));
+        c.args(["plan", &file.display().to_string()]);
+        c.env_remove("ROS_PACKAGE_PATH");
+        let out = c.output().unwrap();
+        (
+            out.status.code().unwrap(),
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let (code, err) = plan("");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("arm_description"), "{err}");
+    let (code, err) = plan(r#", "packages": {"arm_description": "../pkgs/arm_description"}"#);
+    assert_ne!(code, 2, "{err}");
+    let (code, err) = plan(r#", "missing_meshes": "skip""#);
+    assert_ne!(code, 2, "{err}");
+    assert!(err.contains("1 collision element(s) skipped"), "{err}");
+    let (code, err) = plan(r#", "missing_meshes": "sometimes""#);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("missing_meshes"), "{err}");
     let (code, err) = run(&urdf, Some(&dir.join("pkgs")));
     assert_eq!(code, 0, "{err}");
     let warnings: Vec<&str> = err.lines().collect();

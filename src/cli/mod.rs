@@ -196,6 +196,9 @@ pub enum RobotCommand {
         /// Joint-space samples for the workspace estimate.
         #[arg(long, default_value_t = 1_000_000)]
         samples: usize,
+        /// How the URDF's meshes are found.
+        #[command(flatten)]
+        load: LoadArgs,
     },
     /// Write an SRDF that disables the self-collision pairs never worth
     /// checking (adjacent, in contact at the default pose, always or never in
@@ -218,6 +221,9 @@ pub enum RobotCommand {
         /// Write the SRDF here (default: standard output).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// How the URDF's meshes are found.
+        #[command(flatten)]
+        load: LoadArgs,
     },
 }
 
@@ -233,6 +239,66 @@ pub struct ChainArgs {
     /// Tip link of the chain (default: the deepest leaf link).
     #[arg(long)]
     pub tip: Option<String>,
+    /// How the URDF's meshes are found.
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+/// How a URDF's `package://` and missing meshes are handled (every command
+/// that loads a robot).
+#[derive(Debug, Clone, clap::Args)]
+pub struct LoadArgs {
+    /// The directory of ROS package NAME, for `package://NAME/...` mesh
+    /// paths (repeatable; tried before the URDF's ancestors and
+    /// ROS_PACKAGE_PATH).
+    #[arg(long = "package", value_name = "NAME=DIR")]
+    pub packages: Vec<String>,
+    /// A collision mesh that is not found: `error` stops, `skip` drops that
+    /// collision element and warns with the count.
+    #[arg(long, value_enum, default_value_t = MissingMeshesArg::Error)]
+    pub missing_meshes: MissingMeshesArg,
+}
+
+/// `--missing-meshes` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MissingMeshesArg {
+    /// Stop with an error naming the paths tried.
+    Error,
+    /// Drop the collision element and warn.
+    Skip,
+}
+
+impl LoadArgs {
+    /// The library's load options; `--package` values must be `NAME=DIR`
+    /// with DIR an existing directory.
+    pub fn options(&self) -> Result<crate::robot::LoadOptions, CliError> {
+        let packages = self
+            .packages
+            .iter()
+            .map(|p| match p.split_once('=') {
+                Some((name, dir)) if !name.is_empty() && !dir.is_empty() => {
+                    if std::path::Path::new(dir).is_dir() {
+                        Ok((name.to_string(), PathBuf::from(dir)))
+                    } else {
+                        Err(CliError::Argument(format!(
+                            "--package {p}: `{dir}` is not a directory"
+                        )))
+                    }
+                }
+                _ => Err(CliError::Argument(format!(
+                    "--package needs NAME=DIR, got `{p}`"
+                ))),
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(crate::robot::LoadOptions {
+            packages,
+            missing_meshes: match self.missing_meshes {
+                MissingMeshesArg::Error => crate::robot::MissingMeshes::Error,
+                MissingMeshesArg::Skip => crate::robot::MissingMeshes::Skip,
+            },
+            ..crate::robot::LoadOptions::default()
+        })
+    }
 }
 
 /// Errors that end a command (usage or I/O); printed on one line.
@@ -309,8 +375,15 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                     base,
                     tip,
                     samples,
+                    load,
                 },
-        } => robot::info(&urdf, base.as_deref(), tip.as_deref(), samples),
+        } => robot::info(
+            &urdf,
+            base.as_deref(),
+            tip.as_deref(),
+            &load.options()?,
+            samples,
+        ),
         Command::Robot {
             command:
                 RobotCommand::Srdf {
@@ -320,11 +393,13 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                     samples,
                     seed,
                     out,
+                    load,
                 },
         } => robot::srdf(
             &urdf,
             base.as_deref(),
             tip.as_deref(),
+            &load.options()?,
             samples,
             seed,
             out.as_deref(),
@@ -338,6 +413,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             &chain.robot,
             chain.base.as_deref(),
             chain.tip.as_deref(),
+            &chain.load.options()?,
             file.as_deref(),
             threads,
             robot::fk_line,
@@ -350,6 +426,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             &chain.robot,
             chain.base.as_deref(),
             chain.tip.as_deref(),
+            &chain.load.options()?,
             file.as_deref(),
             threads,
             robot::ik_line,
@@ -377,6 +454,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                 urdf: &chain.robot,
                 base: chain.base.as_deref(),
                 tip: chain.tip.as_deref(),
+                load: chain.load.options()?,
                 q0: &q0,
                 goal: &goal,
                 v0: v0.as_deref(),

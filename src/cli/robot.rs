@@ -12,7 +12,7 @@ use crate::robot::ik::{self, IkOptions, IkStatus, Target};
 use crate::robot::motion::{follow, JointTrajectory, LimitReport, Orientation, Violation};
 use crate::robot::rbar::{max_rbar, RbarOptions};
 use crate::robot::workspace::WorkspaceOptions;
-use crate::robot::{Chain, Robot, Workspace};
+use crate::robot::{Chain, LoadOptions, Robot, Workspace};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde_json::{json, Value};
 use std::io::Write;
@@ -31,8 +31,9 @@ pub fn load_chain(
     urdf: &Path,
     base: Option<&str>,
     tip: Option<&str>,
+    load: &LoadOptions,
 ) -> Result<(Robot, Chain), CliError> {
-    let robot = Robot::from_file(urdf)?;
+    let robot = Robot::from_file_with(urdf, load)?;
     warn_about(urdf, &robot);
     let base = base.unwrap_or(robot.root_name()).to_string();
     let tip = match tip {
@@ -62,9 +63,10 @@ pub(super) fn info(
     urdf: &Path,
     base: Option<&str>,
     tip: Option<&str>,
+    load: &LoadOptions,
     samples: usize,
 ) -> Result<u8, CliError> {
-    let (robot, chain) = load_chain(urdf, base, tip)?;
+    let (robot, chain) = load_chain(urdf, base, tip, load)?;
     // The estimate costs one FK a sample (O(dof)) and 24 bytes a sample.
     let work = samples as f64 * chain.dof().max(1) as f64;
     if samples > crate::robot::workspace::MAX_SAMPLES || work > MAX_WORKSPACE_WORK {
@@ -230,12 +232,13 @@ pub(super) fn stream_chain(
     urdf: &Path,
     base: Option<&str>,
     tip: Option<&str>,
+    load: &LoadOptions,
     file: Option<&Path>,
     threads: Option<usize>,
     line_fn: fn(&Chain, usize, &str) -> (String, bool),
 ) -> Result<u8, CliError> {
     let threads = super::lines::thread_count(threads)?;
-    let (_, chain) = load_chain(urdf, base, tip)?;
+    let (_, chain) = load_chain(urdf, base, tip, load)?;
     super::lines::run_lines(file, threads, |n, text| line_fn(&chain, n, text))
 }
 
@@ -248,6 +251,8 @@ pub struct MoveArgs<'a> {
     pub base: Option<&'a str>,
     /// Tip link.
     pub tip: Option<&'a str>,
+    /// How the URDF is loaded.
+    pub load: LoadOptions,
     /// Start configuration.
     pub q0: &'a [f64],
     /// Goal position of the tip (base frame).
@@ -312,7 +317,7 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
             a.rate
         )));
     }
-    let (robot, chain) = load_chain(a.urdf, a.base, a.tip)?;
+    let (robot, chain) = load_chain(a.urdf, a.base, a.tip, &a.load)?;
     chain.check_joints("q0", a.q0)?;
     if !(a.padding >= 0.0 && a.padding.is_finite()) {
         return Err(CliError::Argument(format!(
@@ -421,6 +426,7 @@ pub(super) fn srdf(
     urdf: &Path,
     base: Option<&str>,
     tip: Option<&str>,
+    load: &LoadOptions,
     samples: usize,
     seed: u64,
     out: Option<&Path>,
@@ -428,7 +434,7 @@ pub(super) fn srdf(
     if samples == 0 {
         return Err(CliError::Argument("--samples must be at least 1".into()));
     }
-    let (robot, chain) = load_chain(urdf, base, tip)?;
+    let (robot, chain) = load_chain(urdf, base, tip, load)?;
     let model = CollisionModel::new(&robot, &chain, &ModelOptions::default())?;
     let options = SrdfOptions {
         samples,

@@ -17,15 +17,17 @@
 //! (absent: held; `"free"`: not constrained), `rbar` (default `"auto"`),
 //! `rate_hz` (default 1000), `padding` (default 0), `search` and each of its
 //! fields (`max_candidates` too), `packages` (`{"NAME": "DIR"}` for
-//! `package://` mesh paths) and `mesh_mode` (`"convex_hull"` or
-//! `"trimesh"`). Unknown fields are errors.
+//! `package://` mesh paths), `missing_meshes` (`"error"`, the default, or
+//! `"skip"`: drop a collision element whose mesh is not found, with a
+//! warning) and `mesh_mode` (`"convex_hull"` or `"trimesh"`). Unknown
+//! fields are errors.
 
 use super::scene::{finite_numbers, obstacles_from_value, unit_quaternion};
 use super::FileError;
 use crate::collision::{MeshMode, ModelOptions, Scene, Srdf};
 use crate::planner::{MoveRequest, Planner, Rbar, SearchOptions};
 use crate::robot::motion::Orientation;
-use crate::robot::{LoadOptions, Robot};
+use crate::robot::{LoadOptions, MissingMeshes, Robot};
 use nalgebra::Vector3;
 use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
@@ -47,6 +49,8 @@ pub struct PlanFile {
     pub scene: Scene,
     /// Package directories for `package://` paths.
     pub packages: Vec<(String, PathBuf)>,
+    /// What a collision mesh that is not found does.
+    pub missing_meshes: MissingMeshes,
     /// How meshes become shapes.
     pub mesh_mode: MeshMode,
     /// The move.
@@ -66,6 +70,7 @@ const FIELDS: &[&str] = &[
     "padding",
     "search",
     "packages",
+    "missing_meshes",
     "mesh_mode",
 ];
 
@@ -145,6 +150,16 @@ impl PlanFile {
                 return Err(p.bad("packages", "expected an object {\"NAME\": \"DIR\"}".into()))
             }
         };
+        let missing_meshes = match p.opt_string("missing_meshes")?.as_deref() {
+            None | Some("error") => MissingMeshes::Error,
+            Some("skip") => MissingMeshes::Skip,
+            Some(other) => {
+                return Err(p.bad(
+                    "missing_meshes",
+                    format!("`{other}` is neither \"error\" nor \"skip\""),
+                ))
+            }
+        };
         let start = p.object("start")?;
         start.only(&["q", "velocity"])?;
         let q0 = start.numbers("q", None)?;
@@ -210,6 +225,7 @@ impl PlanFile {
             srdf,
             scene,
             packages,
+            missing_meshes,
             mesh_mode,
             request: MoveRequest {
                 q0,
@@ -228,6 +244,7 @@ impl PlanFile {
     pub fn planner(&self) -> Result<Planner, FileError> {
         let load = LoadOptions {
             packages: self.packages.clone(),
+            missing_meshes: self.missing_meshes,
             ..LoadOptions::default()
         };
         let at = |e: crate::planner::PlannerError| FileError::Planner {
