@@ -470,3 +470,71 @@ fn ros_package_path_warnings_and_xacro_through_the_cli() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `move --rbar auto` on a chain without acceleration limits warns that
+/// only velocity limits bind; `--rbar-max` caps the bound, `--joint-accel`
+/// replaces the limits (and silences the warning); bad values exit 2 naming
+/// the option.
+#[test]
+fn move_takes_joint_acceleration_limits_and_an_rbar_cap() {
+    let ur = urdf("ur5e");
+    let base = [
+        "move",
+        "--robot",
+        &ur,
+        "--q0",
+        "0.3,-1.6,1.8,-1.8,-1.57,0",
+        "--goal",
+        "0.3,0.4,0.4",
+    ];
+    let run = |extra: &[&str]| {
+        let args: Vec<&str> = base.iter().chain(extra).copied().collect();
+        tangent(&args, "")
+    };
+    let (code, out, err) = run(&[]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with("tangent: warning: ") && err.contains("--joint-accel or --rbar-max"),
+        "{err}"
+    );
+    let free: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (code, out, err) = run(&["--rbar-max", "1.5"]);
+    assert_eq!(code, 0, "{err}");
+    let capped: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(capped["rbar"], 1.5);
+    assert!(capped["T"].as_f64() > free["T"].as_f64());
+    let (code, out, err) = run(&["--joint-accel", "0.5,0.5,0.5,1,1,1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.is_empty(), "{err}");
+    let limited: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(limited["binding_above_rbar"]["limit_kind"], "acceleration");
+    assert!(limited["rbar"].as_f64() < free["rbar"].as_f64());
+    for (extra, needle) in [
+        (&["--joint-accel", "1,2"][..], "--joint-accel"),
+        (&["--joint-accel", "0"], "--joint-accel"),
+        (&["--rbar-max", "0"], "--rbar-max"),
+        (&["--rbar-max", "inf"], "--rbar-max"),
+        (&["--rbar-max", "2", "--rbar", "1"], "--rbar-max"),
+    ] {
+        let (code, _, err) = run(extra);
+        assert_eq!(code, 2, "{extra:?}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+    }
+    // The bundled Panda carries Franka's acceleration limits: no warning.
+    let (code, _, err) = tangent(
+        &[
+            "move",
+            "--robot",
+            &urdf("panda"),
+            "--q0",
+            "0,-0.785,0,-2.356,0,1.571,0.785",
+            "--goal",
+            "0.3074,0.0004,0.5902",
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(err.is_empty(), "{err}");
+}

@@ -65,6 +65,41 @@ fn plan_finds_the_detour_and_writes_tip_and_joint_columns() {
     assert!((last[0] - report["T"].as_f64().unwrap()).abs() < 1e-12);
 }
 
+/// `"rbar_max"` caps the automatic bound and `"joint_accel"` replaces the
+/// URDF's acceleration limits (the UR5e has none: without either, a
+/// warning says that only velocity limits bind).
+#[test]
+fn plan_files_take_an_rbar_cap_and_joint_acceleration_limits() {
+    let dir = scratch("accel");
+    let run = |extra: &str| {
+        let plan = dir.join("plan.json");
+        std::fs::write(
+            &plan,
+            format!(
+                r#"{{"robot": "{}", "start": {{"q": [0.3, -1.6, 1.8, -1.8, -1.57, 0.0]}}, "goal": {{"position": [0.3, 0.4, 0.4]}}{extra}}}"#,
+                root("robots/ur5e/ur5e.urdf")
+            ),
+        )
+        .unwrap();
+        let (code, out, err) = tangent(&["plan", plan.to_str().unwrap()]);
+        assert_eq!(code, 0, "{extra}: {err}");
+        (
+            serde_json::from_str::<serde_json::Value>(&out).unwrap(),
+            err,
+        )
+    };
+    let (free, err) = run("");
+    assert!(err.contains("\"joint_accel\" or \"rbar_max\""), "{err}");
+    let (capped, err) = run(r#", "rbar_max": 1.25"#);
+    assert!(err.is_empty(), "{err}");
+    assert_eq!(capped["rbar"], 1.25);
+    let (limited, err) = run(r#", "joint_accel": 0.5"#);
+    assert!(err.is_empty(), "{err}");
+    assert_eq!(limited["binding_above_rbar"]["limit_kind"], "acceleration");
+    assert_eq!(limited["binding_above_rbar"]["limit"], 0.5);
+    assert!(limited["rbar"].as_f64() < free["rbar"].as_f64());
+}
+
 #[test]
 fn plan_without_search_exits_one_and_says_why() {
     let dir = scratch("nosearch");
@@ -141,6 +176,30 @@ fn bad_plan_files_exit_two_with_one_line() {
         (
             r#"{"robot": "nope.urdf", "start": {"q": [0]}, "goal": {"position": [0, 0, 0]}}"#,
             "nope.urdf",
+        ),
+        (
+            &format!(
+                r#"{{"robot": "{urdf}", "start": {{"q": [0, 0, 0, 0, 0, 0]}}, "goal": {{"position": [0.3, 0.3, 0.3]}}, "rbar": 2, "rbar_max": 1}}"#
+            ),
+            "rbar_max: caps",
+        ),
+        (
+            &format!(
+                r#"{{"robot": "{urdf}", "start": {{"q": [0, 0, 0, 0, 0, 0]}}, "goal": {{"position": [0.3, 0.3, 0.3]}}, "rbar_max": 0}}"#
+            ),
+            "rbar_max: must be positive",
+        ),
+        (
+            &format!(
+                r#"{{"robot": "{urdf}", "start": {{"q": [0, 0, 0, 0, 0, 0]}}, "goal": {{"position": [0.3, 0.3, 0.3]}}, "joint_accel": [1, 2]}}"#
+            ),
+            "joint_accel has 2 values but the chain has 6 joints",
+        ),
+        (
+            &format!(
+                r#"{{"robot": "{urdf}", "start": {{"q": [0, 0, 0, 0, 0, 0]}}, "goal": {{"position": [0.3, 0.3, 0.3]}}, "joint_accel": -1}}"#
+            ),
+            "joint_accel: must be positive",
         ),
     ];
     for (i, (text, expect)) in cases.iter().enumerate() {

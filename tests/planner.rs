@@ -299,3 +299,61 @@ fn a_moving_start_and_a_goal_orientation_are_honoured() {
     );
     assert!((end.translation.vector - goal).norm() < 1e-9);
 }
+
+/// A short move of a chain without acceleration limits: the automatic bound
+/// is set by velocity limits alone and is huge; `Rbar::AtMost` caps it, and
+/// joint acceleration limits (`Chain::set_acceleration_limits`) bind it with
+/// the acceleration limit as the cause, every sample within it.
+#[test]
+fn joint_acceleration_limits_and_a_cap_bind_the_automatic_bound() {
+    let robot = robot("ur5e");
+    let mut chain = robot.chain("base_link", "tool0").unwrap();
+    assert!(!chain.has_acceleration_limits());
+    let start = chain.fk(&UR5E_Q0).unwrap().translation.vector;
+    let goal = start + Vector3::new(0.0004, 0.0, 0.0);
+    let plan = |chain: &tangent::robot::Chain, rbar: Rbar| {
+        let planner = Planner::new(
+            robot.clone(),
+            chain.clone(),
+            None,
+            Scene::empty(),
+            &Default::default(),
+        )
+        .unwrap();
+        let mut request = MoveRequest::new(UR5E_Q0.to_vec(), goal);
+        request.rbar = rbar;
+        let result = planner.plan(&request).unwrap();
+        assert_eq!(result.status, PlanStatus::Ok);
+        result
+    };
+    let velocity_only = plan(&chain, Rbar::Auto);
+    let leg = &velocity_only.path.as_ref().unwrap().legs[0];
+    assert!(leg.rbar > 100.0, "rbar {}", leg.rbar);
+    let capped = plan(&chain, Rbar::AtMost(3.0));
+    assert_eq!(capped.path.as_ref().unwrap().legs[0].rbar, 3.0);
+    // Joint acceleration limits: the bound falls, an acceleration limit binds.
+    chain.set_acceleration_limits(&[2.0]).unwrap();
+    assert!(chain.has_acceleration_limits());
+    let limited = plan(&chain, Rbar::Auto);
+    let path = limited.path.as_ref().unwrap();
+    assert!(path.legs[0].rbar < leg.rbar);
+    let binding = limited.binding.as_ref().expect("a limit binds");
+    assert_eq!(binding.kind.name(), "acceleration");
+    assert_eq!(binding.limit, 2.0);
+    let traj = &path.trajectory;
+    let peak = (0..traj.len())
+        .flat_map(|i| traj.qdd_at(i).to_vec())
+        .fold(0.0f64, |m, a| m.max(a.abs()));
+    assert!(peak <= 2.0 && peak > 2.0 * 0.99, "peak {peak}");
+    // Wrong counts and bad values are rejected with the field's name.
+    for bad in [&[1.0, 2.0][..], &[0.0], &[f64::NAN], &[-1.0; 6], &[]] {
+        let e = chain.set_acceleration_limits(bad).unwrap_err();
+        assert!(e.to_string().contains("joint_accel"), "{e}");
+    }
+    let planner = Planner::new(robot, chain, None, Scene::empty(), &Default::default()).unwrap();
+    let mut request = MoveRequest::new(UR5E_Q0.to_vec(), goal);
+    for cap in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+        request.rbar = Rbar::AtMost(cap);
+        assert!(planner.plan(&request).is_err(), "{cap}");
+    }
+}

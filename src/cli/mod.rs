@@ -135,6 +135,14 @@ pub enum Command {
         /// every joint within its limits.
         #[arg(long, default_value = "auto", allow_hyphen_values = true)]
         rbar: String,
+        /// Joint acceleration limits (rad/s^2, m/s^2 for prismatic joints):
+        /// one value for every joint or one per joint, comma-separated;
+        /// they replace the URDF's.
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        joint_accel: Option<Vec<f64>>,
+        /// With `--rbar auto`: the largest bound chosen (m/s^2).
+        #[arg(long, allow_hyphen_values = true)]
+        rbar_max: Option<f64>,
         /// Samples per second of the joint trajectory.
         #[arg(long, default_value_t = 1000.0)]
         rate: f64,
@@ -437,6 +445,8 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             goal,
             v0,
             rbar,
+            joint_accel,
+            rbar_max,
             rate,
             free_orientation,
             orientation,
@@ -459,6 +469,8 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                 goal: &goal,
                 v0: v0.as_deref(),
                 rbar,
+                joint_accel: joint_accel.as_deref(),
+                rbar_max,
                 rate,
                 free: free_orientation,
                 orientation: orientation.as_deref(),

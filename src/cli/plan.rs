@@ -76,6 +76,14 @@ pub(super) fn run(file: &Path, out: Option<&Path>) -> Result<u8, CliError> {
     let plan = PlanFile::read(file)?;
     let planner = plan.planner()?;
     super::robot::warn_about(&plan.robot, planner.robot());
+    planner.validate(&plan.request)?;
+    if plan.request.rbar == crate::planner::Rbar::Auto {
+        super::robot::warn_velocity_only(
+            &plan.robot,
+            planner.chain(),
+            "\"joint_accel\" or \"rbar_max\"",
+        );
+    }
     let mut last = Instant::now();
     let mut progress = |p: &crate::planner::SearchProgress| {
         if last.elapsed().as_millis() >= 500 {

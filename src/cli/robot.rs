@@ -25,6 +25,21 @@ pub fn warn_about(urdf: &Path, robot: &Robot) {
     }
 }
 
+/// Warns when an automatic `rbar` is bound by velocity limits alone (no
+/// joint of `chain` has an acceleration limit); `fix` names the options
+/// that would bind it.
+pub(super) fn warn_velocity_only(urdf: &Path, chain: &Chain, fix: &str) {
+    if !chain.has_acceleration_limits() {
+        eprintln!(
+            "tangent: warning: {}: no joint from `{}` to `{}` has an acceleration limit: the automatic rbar is bound by velocity limits alone (up to {} m/s^2); give {fix}",
+            urdf.display(),
+            chain.base(),
+            chain.tip(),
+            RbarOptions::default().highest
+        );
+    }
+}
+
 /// Loads the model and the chain from `base` (default: the root) to `tip`
 /// (default: the deepest leaf).
 pub fn load_chain(
@@ -261,6 +276,10 @@ pub struct MoveArgs<'a> {
     pub v0: Option<&'a [f64]>,
     /// Acceleration bound; `None` finds the largest within the joint limits.
     pub rbar: Option<f64>,
+    /// Joint acceleration limits replacing the URDF's (one, or one per joint).
+    pub joint_accel: Option<&'a [f64]>,
+    /// The largest automatic bound.
+    pub rbar_max: Option<f64>,
     /// Sample rate (Hz).
     pub rate: f64,
     /// Leave the orientation free.
@@ -317,8 +336,34 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
             a.rate
         )));
     }
-    let (robot, chain) = load_chain(a.urdf, a.base, a.tip, &a.load)?;
+    let (robot, mut chain) = load_chain(a.urdf, a.base, a.tip, &a.load)?;
     chain.check_joints("q0", a.q0)?;
+    if let Some(limits) = a.joint_accel {
+        chain
+            .set_acceleration_limits(limits)
+            .map_err(|e| CliError::Argument(format!("--joint-accel: {e}")))?;
+    }
+    // The search samples at a multiple of the output rate, so every sample
+    // of the trajectory written is one it checked.
+    let mut rbar_options = RbarOptions {
+        output_rate_hz: Some(a.rate),
+        ..RbarOptions::default()
+    };
+    match (a.rbar, a.rbar_max) {
+        (Some(_), Some(_)) => {
+            return Err(CliError::Argument(
+                "--rbar-max caps --rbar auto; it cannot go with a fixed --rbar".into(),
+            ))
+        }
+        (None, Some(m)) if !(m >= rbar_options.lowest && m.is_finite()) => {
+            return Err(CliError::Argument(format!(
+                "--rbar-max must be finite and at least {:e} m/s^2, got {m}",
+                rbar_options.lowest
+            )))
+        }
+        (None, Some(m)) => rbar_options.highest = m,
+        (None, None) | (Some(_), None) => {}
+    }
     if !(a.padding >= 0.0 && a.padding.is_finite()) {
         return Err(CliError::Argument(format!(
             "--padding must be non-negative and finite, got {}",
@@ -342,14 +387,10 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
     let (rbar, binding, evaluations) = match a.rbar {
         Some(r) => (r, None, 1),
         None => {
-            let found = max_rbar(
-                &chain,
-                a.q0,
-                &v0,
-                &goal,
-                orientation,
-                &RbarOptions::default(),
-            )?;
+            if a.rbar_max.is_none() {
+                warn_velocity_only(a.urdf, &chain, "--joint-accel or --rbar-max");
+            }
+            let found = max_rbar(&chain, a.q0, &v0, &goal, orientation, &rbar_options)?;
             (found.rbar, found.binding, found.evaluations)
         }
     };

@@ -19,8 +19,10 @@
 //! fields (`max_candidates` too), `packages` (`{"NAME": "DIR"}` for
 //! `package://` mesh paths), `missing_meshes` (`"error"`, the default, or
 //! `"skip"`: drop a collision element whose mesh is not found, with a
-//! warning) and `mesh_mode` (`"convex_hull"` or `"trimesh"`). Unknown
-//! fields are errors.
+//! warning), `mesh_mode` (`"convex_hull"` or `"trimesh"`), `joint_accel`
+//! (rad/s^2: one number for every joint or one per joint, replacing the
+//! URDF's acceleration limits) and `rbar_max` (with `"rbar": "auto"`: the
+//! largest bound chosen, m/s^2). Unknown fields are errors.
 
 use super::scene::{finite_numbers, obstacles_from_value, unit_quaternion};
 use super::FileError;
@@ -53,6 +55,9 @@ pub struct PlanFile {
     pub missing_meshes: MissingMeshes,
     /// How meshes become shapes.
     pub mesh_mode: MeshMode,
+    /// Joint acceleration limits replacing the URDF's (one, or one per
+    /// joint), if given.
+    pub joint_accel: Option<Vec<f64>>,
     /// The move.
     pub request: MoveRequest,
 }
@@ -72,6 +77,8 @@ const FIELDS: &[&str] = &[
     "packages",
     "missing_meshes",
     "mesh_mode",
+    "joint_accel",
+    "rbar_max",
 ];
 
 impl PlanFile {
@@ -179,10 +186,23 @@ impl PlanFile {
                     .map_err(|m| goal.bad("orientation", m))?,
             ),
         };
-        let rbar = match p.obj.get("rbar") {
-            None => Rbar::Auto,
-            Some(Value::String(s)) if s == "auto" => Rbar::Auto,
-            Some(_) => Rbar::Fixed(p.positive("rbar")?),
+        let rbar = match (p.obj.get("rbar"), p.obj.contains_key("rbar_max")) {
+            (None, false) => Rbar::Auto,
+            (Some(Value::String(s)), false) if s == "auto" => Rbar::Auto,
+            (None, true) => Rbar::AtMost(p.positive("rbar_max")?),
+            (Some(Value::String(s)), true) if s == "auto" => Rbar::AtMost(p.positive("rbar_max")?),
+            (Some(_), true) => {
+                return Err(p.bad(
+                    "rbar_max",
+                    "caps \"rbar\": \"auto\"; it cannot go with a fixed rbar".into(),
+                ))
+            }
+            (Some(_), false) => Rbar::Fixed(p.positive("rbar")?),
+        };
+        let joint_accel = match p.obj.get("joint_accel") {
+            None => None,
+            Some(Value::Number(_)) => Some(vec![p.positive("joint_accel")?]),
+            Some(_) => Some(p.numbers("joint_accel", None)?),
         };
         let rate_hz = if p.obj.contains_key("rate_hz") {
             p.positive("rate_hz")?
@@ -227,6 +247,7 @@ impl PlanFile {
             packages,
             missing_meshes,
             mesh_mode,
+            joint_accel,
             request: MoveRequest {
                 q0,
                 v0,
@@ -260,7 +281,16 @@ impl PlanFile {
             Some(t) => t.clone(),
             None => robot.default_tip().map_err(|e| at(e.into()))?.to_string(),
         };
-        let chain = robot.chain(&base, &tip).map_err(|e| at(e.into()))?;
+        let mut chain = robot.chain(&base, &tip).map_err(|e| at(e.into()))?;
+        if let Some(limits) = &self.joint_accel {
+            chain
+                .set_acceleration_limits(limits)
+                .map_err(|e| FileError::Invalid {
+                    path: self.path.clone(),
+                    field: "joint_accel".into(),
+                    message: e.to_string(),
+                })?;
+        }
         let srdf = match &self.srdf {
             Some(p) => Some(Srdf::from_file(p).map_err(|e| at(e.into()))?),
             None => None,

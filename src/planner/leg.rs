@@ -28,8 +28,26 @@ use nalgebra::Vector3;
 pub enum Rbar {
     /// This bound (m/s^2).
     Fixed(f64),
-    /// The largest bound that keeps every joint within its limits.
+    /// The largest bound that keeps every joint within its limits (at most
+    /// [`RbarOptions::highest`]'s default, 1000 m/s^2).
     Auto,
+    /// The largest bound that keeps every joint within its limits, and at
+    /// most this (m/s^2): a cap for chains whose limits do not bind (URDF
+    /// has no acceleration limits, so velocity limits alone can allow a
+    /// very large bound on a short move).
+    AtMost(f64),
+}
+
+impl Rbar {
+    /// The largest bound an automatic choice may take; `None` for a fixed
+    /// bound.
+    pub fn cap(self) -> Option<f64> {
+        match self {
+            Rbar::Fixed(_) => None,
+            Rbar::Auto => Some(RbarOptions::default().highest),
+            Rbar::AtMost(m) => Some(m),
+        }
+    }
 }
 
 /// A leg that could be planned and followed.
@@ -134,10 +152,14 @@ pub fn plan_leg(
             binding,
         }))
     };
+    let defaults = RbarOptions {
+        highest: rbar.cap().unwrap_or(RbarOptions::default().highest),
+        ..RbarOptions::default()
+    };
     let bisect = || -> Result<LegOutcome, RobotError> {
         let options = RbarOptions {
             output_rate_hz: Some(rate_hz),
-            ..RbarOptions::default()
+            ..defaults
         };
         match max_rbar(chain, q0, v0, goal, orientation, &options) {
             Ok(found) => {
@@ -155,9 +177,8 @@ pub fn plan_leg(
             Ok((plan, t)) => finish(plan, r, t, None),
             Err(why) => LegOutcome::Unreachable(why),
         }),
-        Rbar::Auto if *v0 != Vector3::zeros() => bisect(),
-        Rbar::Auto => {
-            let defaults = RbarOptions::default();
+        Rbar::Auto | Rbar::AtMost(_) if *v0 != Vector3::zeros() => bisect(),
+        Rbar::Auto | Rbar::AtMost(_) => {
             let reference = 1.0;
             let t_ref = crate::solve(&w0, v0, reference)?.t_final();
             let rate = if t_ref > 0.0 {

@@ -40,6 +40,7 @@ use crate::collision::{
 };
 use crate::error::RobotError;
 use crate::robot::motion::{JointTrajectory, LimitReport, Orientation, Violation};
+use crate::robot::rbar::RbarOptions;
 use crate::robot::{Chain, Robot};
 use nalgebra::Vector3;
 use thiserror::Error;
@@ -498,7 +499,9 @@ impl Planner {
         )?)
     }
 
-    fn validate(&self, r: &MoveRequest) -> Result<(), PlannerError> {
+    /// Checks a request without planning: what [`Planner::plan`] rejects
+    /// with an `Err`, this rejects too.
+    pub fn validate(&self, r: &MoveRequest) -> Result<(), PlannerError> {
         self.chain.check_joints("q0", &r.q0)?;
         let bad = |field, message: String| Err(PlannerError::InvalidRequest { field, message });
         if !r.goal.iter().all(|v| v.is_finite()) {
@@ -519,10 +522,20 @@ impl Planner {
                 format!("must be non-negative and finite, got {}", r.padding),
             );
         }
-        if let Rbar::Fixed(v) = r.rbar {
-            if !(v > 0.0 && v.is_finite()) {
+        match r.rbar {
+            Rbar::Fixed(v) if !(v > 0.0 && v.is_finite()) => {
                 return bad("rbar", format!("must be positive and finite, got {v}"));
             }
+            Rbar::AtMost(v) if !(v >= RbarOptions::default().lowest && v.is_finite()) => {
+                return bad(
+                    "rbar_max",
+                    format!(
+                        "must be finite and at least {:e} m/s^2, got {v}",
+                        RbarOptions::default().lowest
+                    ),
+                );
+            }
+            _ => {}
         }
         if !(r.search.budget_ms > 0.0 && r.search.budget_ms.is_finite()) {
             return bad(

@@ -231,8 +231,8 @@ fn screen(
     for (k, p) in via.iter().chain(std::iter::once(&request.goal)).enumerate() {
         let r = match request.rbar {
             Rbar::Fixed(r) => r,
-            Rbar::Auto if v == Vector3::zeros() => 1.0,
-            Rbar::Auto => return Ok(true),
+            Rbar::Auto | Rbar::AtMost(_) if v == Vector3::zeros() => 1.0,
+            Rbar::Auto | Rbar::AtMost(_) => return Ok(true),
         };
         let start = chain.fk(&q)?.translation.vector;
         let plan = crate::solve(&(start - p), &v, r).map_err(RobotError::from)?;

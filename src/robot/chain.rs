@@ -194,6 +194,40 @@ impl Chain {
         &self.tip_offset
     }
 
+    /// `true` when some joint of the chain has a finite acceleration limit
+    /// (URDF 1.2 `acceleration`, or [`Chain::set_acceleration_limits`]);
+    /// otherwise only velocity limits bind an automatic `rbar`.
+    pub fn has_acceleration_limits(&self) -> bool {
+        self.joints
+            .iter()
+            .any(|j| j.limits.acceleration.is_finite())
+    }
+
+    /// Replaces the joints' acceleration limits (rad/s^2, m/s^2 for
+    /// prismatic joints): one value for every joint, or one per joint. Each
+    /// must be positive and finite.
+    pub fn set_acceleration_limits(&mut self, limits: &[f64]) -> Result<(), RobotError> {
+        const FIELD: &str = "joint_accel";
+        if limits.len() != 1 && limits.len() != self.dof() {
+            return Err(RobotError::JointCount {
+                field: FIELD,
+                got: limits.len(),
+                expected: self.dof(),
+            });
+        }
+        if let Some(index) = limits.iter().position(|a| !(*a > 0.0 && a.is_finite())) {
+            return Err(RobotError::InvalidValue {
+                field: FIELD,
+                index,
+                value: limits[index],
+            });
+        }
+        for (i, j) in self.joints.iter_mut().enumerate() {
+            j.limits.acceleration = limits[if limits.len() == 1 { 0 } else { i }];
+        }
+        Ok(())
+    }
+
     /// Checks that `q` has one finite value per joint.
     pub fn check_joints(&self, field: &'static str, q: &[f64]) -> Result<(), RobotError> {
         if q.len() != self.dof() {
