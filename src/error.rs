@@ -218,17 +218,21 @@ pub enum RobotError {
         value: f64,
     },
     /// The plan does not start at the tip's position for `q0`.
-    #[error("the plan starts {distance:e} m away from the tip's position at q0")]
+    #[error("the plan starts {distance:e} m away from the tip's position at q0 (the plan's size: {size:e} m)")]
     StartMismatch {
         /// Distance between the plan's start and FK(q0).
         distance: f64,
+        /// The plan's size, which the tolerance is relative to.
+        size: f64,
     },
     /// Inverse kinematics lost the Cartesian path (a singularity, or the path
     /// leaves the reachable set or the joint ranges).
-    #[error("joint tracking lost at t = {t} s: position error {position_error:e} m, orientation error {orientation_error:e} rad")]
+    #[error("joint tracking lost at t = {t} s, tip planned at ({}, {}, {}): position error {position_error:e} m, orientation error {orientation_error:e} rad (a singularity, a joint range, or the path leaves the reachable set)", position[0], position[1], position[2])]
     TrackingLost {
         /// Time of the sample that failed.
         t: f64,
+        /// Where the plan had the tip then (base frame, m).
+        position: [f64; 3],
         /// Position error left at that sample.
         position_error: f64,
         /// Orientation error left at that sample.
@@ -264,12 +268,15 @@ pub enum RobotError {
         advice: &'static str,
     },
     /// No acceleration bound makes the move respect the joint limits.
-    #[error("no rbar in [{lowest:e}, ...] keeps the move within the joint limits: {violation}")]
+    #[error("no rbar in [{lowest:e}, {highest:e}] m/s^2 keeps the move within the joint limits: {cause}")]
     NoFeasibleRbar {
         /// The smallest bound tried.
         lowest: f64,
-        /// The violation at that bound.
-        violation: String,
+        /// The largest bound tried.
+        highest: f64,
+        /// Why: a cause that holds for every bound when there is one,
+        /// otherwise the failures at both ends of the range.
+        cause: String,
     },
 }
 

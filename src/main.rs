@@ -9,8 +9,9 @@ fn main() -> ExitCode {
     match tangent::cli::run(cli) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
+            let code = e.exit_code();
             eprintln!("tangent: {}", anyhow::Error::from(e));
-            ExitCode::from(tangent::cli::EXIT_USAGE)
+            ExitCode::from(code)
         }
     }
 }

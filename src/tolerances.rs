@@ -80,8 +80,11 @@ pub const IK_POSITION: f64 = 1e-10;
 pub const IK_ORIENTATION: f64 = 1e-9;
 
 /// A joint trajectory tracks its Cartesian plan when every sample's tip is
-/// within this distance (m) of the planned position; otherwise the
-/// conversion stops with `TrackingLost`.
+/// within this distance of the planned position, relative to the plan's
+/// size (the largest of the chain's length scale and the start's and the
+/// goal's distances from the base: 1e-9 m for a plan of 1 m); otherwise
+/// the conversion stops with `TrackingLost`. Newton's convergence test in
+/// that conversion scales [`IK_POSITION`] the same way.
 pub const TRACKING_POSITION: f64 = 1e-9;
 
 /// Orientation counterpart of [`TRACKING_POSITION`] (rad).
@@ -92,8 +95,9 @@ pub const TRACKING_ORIENTATION: f64 = 1e-8;
 /// off by `O(dt^3)`).
 pub const TRACKING_ITERATIONS: usize = 8;
 
-/// A plan starts at the robot's tip when FK(q0) is within this distance (m)
-/// of the plan's first position.
+/// A plan starts at the robot's tip when FK(q0) is within this distance of
+/// the plan's first position, relative to the plan's size (as for
+/// [`TRACKING_POSITION`]).
 pub const START_MATCH: f64 = 1e-9;
 
 /// Relative width of the final bracket when searching the largest `rbar`

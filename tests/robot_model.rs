@@ -450,8 +450,12 @@ fn a_missing_axis_is_x_and_a_zero_axis_is_an_error() {
 
 #[test]
 fn xacro_input_says_to_expand_it() {
+    // Expanded URDF keeps xacro's namespace declaration: that alone loads.
+    let expanded =
+        r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="a"/></robot>"#;
+    load(expanded).unwrap();
     for text in [
-        r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="a"/></robot>"#,
+        r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:property name="l" value="1"/><link name="a"/></robot>"#,
         r#"<robot name="r"><xacro:include filename="arm.xacro"/><link name="a"/></robot>"#,
         r#"<robot name="r"><link name="a"><visual><geometry><mesh filename="$(find pkg)/m.stl"/></geometry></visual></link></robot>"#,
     ] {

@@ -371,8 +371,9 @@ fn max_rbar_reports_moves_that_no_bound_can_save() {
         &RbarOptions::default(),
     );
     match e {
-        Err(tangent::RobotError::NoFeasibleRbar { violation, .. }) => {
-            assert!(violation.contains("position"), "{violation}")
+        Err(tangent::RobotError::NoFeasibleRbar { cause, .. }) => {
+            assert!(cause.contains("position"), "{cause}");
+            assert!(cause.contains("same for every rbar"), "{cause}");
         }
         Ok(r) => panic!("feasible at {} ({:?})", r.rbar, p0),
         Err(other) => panic!("{other}"),

@@ -20,7 +20,7 @@ pub const EXIT_USAGE: u8 = 2;
 
 /// Exact minimum-time trajectories under ||a|| <= rbar (Feng & Krogh).
 #[derive(Debug, Parser)]
-#[command(name = "tangent", version, about, long_about = None, after_help = "Exit status: 0 all lines solved, 1 some lines were error records, 2 usage or I/O error.")]
+#[command(name = "tangent", version, about, long_about = None, after_help = "Exit status: 0 all lines solved (or the move made), 1 some lines were error records (or the move cannot be made), 2 usage, bad input or I/O error.")]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -350,6 +350,46 @@ pub enum CliError {
     /// The planner rejected the request.
     #[error("{0}")]
     Planner(#[from] crate::planner::PlannerError),
+    /// The input is valid but the move cannot be made (an unreachable goal,
+    /// no bound within the limits): exit status 1, not 2.
+    #[error("the move cannot be made: {0}")]
+    Infeasible(String),
+}
+
+impl CliError {
+    /// The exit status: [`EXIT_RECORD_ERRORS`] for a move that cannot be
+    /// made (unreachable goal, a path through a singularity or out of reach,
+    /// no bound within the joint limits), [`EXIT_USAGE`] for bad arguments,
+    /// bad input and I/O.
+    pub fn exit_code(&self) -> u8 {
+        use crate::RobotError as R;
+        match self {
+            CliError::Infeasible(_)
+            | CliError::Robot(R::TrackingLost { .. } | R::NoFeasibleRbar { .. }) => {
+                EXIT_RECORD_ERRORS
+            }
+            _ => EXIT_USAGE,
+        }
+    }
+}
+
+/// Fails now, before any work, if `path` cannot be written later (a
+/// directory, a missing folder, no permission). The file is not truncated,
+/// and is removed again if this check created it.
+pub(crate) fn check_writable(path: &std::path::Path) -> Result<(), CliError> {
+    let existed = path.exists();
+    std::fs::OpenOptions::new()
+        .append(true)
+        .create(true)
+        .open(path)
+        .map_err(|source| CliError::WriteFile {
+            path: path.display().to_string(),
+            source,
+        })?;
+    if !existed {
+        let _ = std::fs::remove_file(path);
+    }
+    Ok(())
 }
 
 /// Writes a CSV file through `write`, buffered.

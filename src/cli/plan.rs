@@ -74,6 +74,9 @@ fn report(result: &PlanResult, csv: Option<&Path>, elapsed_ms: f64) -> Value {
 pub(super) fn run(file: &Path, out: Option<&Path>) -> Result<u8, CliError> {
     let clock = Instant::now();
     let plan = PlanFile::read(file)?;
+    if let Some(path) = out {
+        super::check_writable(path)?;
+    }
     let planner = plan.planner()?;
     super::robot::warn_about(&plan.robot, planner.robot());
     planner.validate(&plan.request)?;

@@ -166,9 +166,7 @@ pub fn plan_leg(
                 let plan = crate::solve(&w0, v0, found.rbar)?;
                 Ok(finish(plan, found.rbar, found.trajectory, found.binding))
             }
-            Err(RobotError::NoFeasibleRbar { violation, .. }) => {
-                Ok(LegOutcome::NoFeasibleRbar(violation))
-            }
+            Err(RobotError::NoFeasibleRbar { cause, .. }) => Ok(LegOutcome::NoFeasibleRbar(cause)),
             Err(e) => Err(e),
         }
     };

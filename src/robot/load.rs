@@ -262,13 +262,12 @@ pub fn from_str(
     })
 }
 
-/// `true` for xacro input: the `xacro:` namespace, or `$(...)` / `${...}`
-/// substitutions, which plain URDF never contains.
+/// `true` for xacro input: `<xacro:...>` elements, or `$(...)` / `${...}`
+/// substitutions, which plain URDF never contains. The `xmlns:xacro`
+/// declaration alone is not xacro: xacro keeps it in the URDF it expands
+/// (most published URDFs carry it).
 fn is_xacro(text: &str) -> bool {
-    text.contains("xmlns:xacro")
-        || text.contains("<xacro:")
-        || text.contains("$(")
-        || text.contains("${")
+    text.contains("<xacro:") || text.contains("$(") || text.contains("${")
 }
 
 /// `true` when elements nest deeper than `limit` in `text` (comments,

@@ -420,10 +420,21 @@ pub fn follow(
     };
     chain.kinematics_into(q0, &mut res.k);
     let start = goal + plan.state(0.0).position;
+    // Position tolerances are relative to the plan's size: rounding in FK
+    // and in `goal + w` grows with the lengths involved.
+    let size = chain
+        .length_scale()
+        .max(start.norm())
+        .max(goal.norm())
+        .max(f64::MIN_POSITIVE);
     let distance = (res.k.position() - start).norm();
-    if !(distance <= tolerances::START_MATCH) {
-        return Err(RobotError::StartMismatch { distance });
+    if !(distance <= tolerances::START_MATCH * size) {
+        return Err(RobotError::StartMismatch { distance, size });
     }
+    let (ik_position, tracking_position) = (
+        tolerances::IK_POSITION * size,
+        tolerances::TRACKING_POSITION * size,
+    );
     let r0 = res.k.tip.rotation;
     let (rows, turn) = match orientation {
         Orientation::Hold => (TaskRows::Pose, Vector3::zeros()),
@@ -490,8 +501,7 @@ pub fn follow(
         let (ep, eo) = loop {
             chain.kinematics_into(&q, &mut res.k);
             let (ep, eo) = pose_errors(&position, rotation, &res.k);
-            let converged =
-                ep.norm() <= tolerances::IK_POSITION && eo.norm() <= tolerances::IK_ORIENTATION;
+            let converged = ep.norm() <= ik_position && eo.norm() <= tolerances::IK_ORIENTATION;
             if converged || iteration == tolerances::TRACKING_ITERATIONS {
                 break (ep.norm(), eo.norm());
             }
@@ -504,9 +514,10 @@ pub fn follow(
                 *v += d;
             }
         };
-        if !(ep <= tolerances::TRACKING_POSITION && eo <= tolerances::TRACKING_ORIENTATION) {
+        if !(ep <= tracking_position && eo <= tolerances::TRACKING_ORIENTATION) {
             return Err(RobotError::TrackingLost {
                 t: s.t,
+                position: position.into(),
                 position_error: ep,
                 orientation_error: eo,
             });
@@ -521,6 +532,7 @@ pub fn follow(
         if res.rates(rows, &xd, &xdd, &mut qd, &mut qdd).is_none() {
             return Err(RobotError::TrackingLost {
                 t: s.t,
+                position: position.into(),
                 position_error: ep,
                 orientation_error: eo,
             });

@@ -15,7 +15,7 @@
 //! feasible bound at which one 0.1% larger fails.
 
 use super::chain::Chain;
-use super::motion::{follow, JointTrajectory, LimitReport, Orientation, Violation};
+use super::motion::{follow, JointTrajectory, LimitKind, LimitReport, Orientation, Violation};
 use crate::error::RobotError;
 use crate::tolerances;
 use nalgebra::Vector3;
@@ -117,7 +117,9 @@ pub fn max_rbar(
                     Some(v) => Outcome::Infeasible(v.to_string(), Some(v.clone())),
                 })
             }
-            Err(e @ RobotError::TrackingLost { .. }) => {
+            // Too long a move to sample at the output rate is no use at
+            // that rate: a failure of this bound, not of the search.
+            Err(e @ (RobotError::TrackingLost { .. } | RobotError::TooLarge { .. })) => {
                 Ok(Outcome::Infeasible(e.to_string(), None))
             }
             Err(e) => Err(e),
@@ -147,6 +149,7 @@ pub fn max_rbar(
     let (mut lo, mut best);
     let mut hi = None;
     let mut binding = None;
+    let mut at_highest = None;
     loop {
         match eval(r)? {
             Outcome::Feasible(f) => {
@@ -155,10 +158,12 @@ pub fn max_rbar(
                 break;
             }
             Outcome::Infeasible(why, v) => {
+                let first = at_highest.get_or_insert_with(|| (why.clone(), v.clone()));
                 if r <= options.lowest {
                     return Err(RobotError::NoFeasibleRbar {
                         lowest: options.lowest,
-                        violation: why,
+                        highest: options.highest,
+                        cause: cause_for_every_bound(v0, orientation, first, (&why, &v), options),
                     });
                 }
                 hi = Some(r);
@@ -184,4 +189,42 @@ pub fn max_rbar(
         }
     }
     finish(lo, best, binding)
+}
+
+/// Why no bound in `[lowest, highest]` works, from the failures at both
+/// ends: a cause that holds for every bound when one does (the start
+/// velocity already exceeds a joint's limit; from rest, a position limit
+/// or a lost path, since the path is then the same segment for every
+/// bound), otherwise both ends' failures.
+fn cause_for_every_bound(
+    v0: &Vector3<f64>,
+    orientation: Orientation,
+    (why_high, at_high): &(String, Option<Violation>),
+    (why_low, at_low): (&String, &Option<Violation>),
+    options: &RbarOptions,
+) -> String {
+    // At t = 0 the joint rates are J^+ (v0, 0) whatever the bound when the
+    // orientation is held or free (a turn's rate at t = 0 depends on it).
+    let fixed_rates = matches!(orientation, Orientation::Hold | Orientation::Free);
+    if let Some(h) = at_high
+        .as_ref()
+        .filter(|v| fixed_rates && v.t == 0.0 && v.kind == LimitKind::Velocity)
+    {
+        return format!(
+            "the start velocity already needs joint `{}` at {} (limit {}), whatever rbar",
+            h.name, h.value, h.limit
+        );
+    }
+    let path_bound = at_low
+        .as_ref()
+        .is_none_or(|v| v.kind == LimitKind::Position);
+    if *v0 == Vector3::zeros() && path_bound {
+        return format!(
+            "{why_low}; from rest the path is the same for every rbar, so no bound avoids it"
+        );
+    }
+    format!(
+        "at rbar = {:e}: {why_high}; at rbar = {:e}: {why_low}",
+        options.highest, options.lowest
+    )
 }
