@@ -333,9 +333,21 @@ fn robot_info_reports_the_chain_and_a_certified_workspace() {
     let ball = &v["workspace"]["inner_ball"];
     assert!(ball["radius"].as_f64().unwrap() > 0.3);
     assert_eq!(ball["plane_normal"][2].as_f64().unwrap().abs(), 1.0);
-    // 256 random points, the point nearest the first joint's axis, and the
-    // 24 of the 26 surface probes that are not along the plane's normal.
-    assert_eq!(ball["certified_points"], 256 + 1 + 24);
+    // The points nearest the first joint's axis and the shell's centre, the
+    // 24 of the 26 surface probes that are not along the plane's normal,
+    // 256 points in the outer tenth and 256 uniform points.
+    assert_eq!(ball["certified"], true);
+    let how = &ball["certification"];
+    assert_eq!(how["probes"], 2 + 24);
+    assert_eq!(how["near_surface"], 256);
+    assert_eq!(how["uniform"], 256);
+    assert_eq!(ball["certified_points"], 2 + 24 + 256 + 256);
+    assert!(how["where"].as_str().unwrap().contains("voids"));
+    let ws = &v["workspace"];
+    assert!(ws["grid_cell"].as_f64().unwrap() > 0.0);
+    // The planar arm's first axis is the plane's normal: the tip comes to
+    // it (the void's radius is 0).
+    assert!(ws["voids"]["first_axis"]["radius"].as_f64().unwrap() < 1e-9);
 }
 
 /// A model whose meshes live in a ROS package found through
@@ -459,7 +471,7 @@ fn ros_package_path_warnings_and_xacro_through_the_cli() {
     let xacro = dir.join("elsewhere/arm.urdf.xacro");
     std::fs::write(
         &xacro,
-        r#"<robot name="arm" xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="a"/></robot>"#,
+        r#"<robot name="arm" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:arg name="prefix" default=""/><link name="a"/></robot>"#,
     )
     .unwrap();
     let (code, err) = run(&xacro, None);
@@ -537,4 +549,176 @@ fn move_takes_joint_acceleration_limits_and_an_rbar_cap() {
     );
     assert_eq!(code, 0, "{err}");
     assert!(err.is_empty(), "{err}");
+}
+
+/// `move` exits by cause: 1 with one line saying why for a valid move that
+/// cannot be made (goal out of reach, reachable only with another
+/// orientation, a path through the void round the base axis, a start
+/// velocity no bound can follow), 2 for bad input, naming the option.
+#[test]
+fn move_exits_one_for_moves_that_cannot_be_made_and_two_for_bad_input() {
+    let ur = urdf("ur5e");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["move", "--robot", &ur, "--q0", "0.3,-1.6,1.8,-1.8,-1.57,0"];
+        args.extend_from_slice(extra);
+        tangent(&args, "")
+    };
+    for (extra, needles) in [
+        (
+            &["--goal", "2,0,0.4", "--rbar", "1"][..],
+            &[
+                "--goal (2, 0, 0.4) is out of reach",
+                "nearest tip position found is 1.04",
+            ][..],
+        ),
+        (
+            &["--goal", "1e308,0,0", "--rbar", "1"],
+            &["out of reach", "1.000e308 m away"],
+        ),
+        (
+            // Inside the void round the base axis (radius d4 - d6).
+            &["--goal", "0,0,-0.2", "--rbar", "1"],
+            &["out of reach", "0.0337 m away"],
+        ),
+        (
+            &["--goal", "0.1,0.1,1.0", "--rbar", "1"],
+            &[
+                "within reach, but not with the start orientation held",
+                "--free-orientation",
+            ],
+        ),
+        (
+            // Across the base axis: the straight path crosses the void.
+            &[
+                "--goal",
+                "-0.414,-0.268,0.413",
+                "--free-orientation",
+                "--rbar",
+                "1",
+            ],
+            &["tracking lost", "tip planned at (0.02"],
+        ),
+        (
+            &[
+                "--goal",
+                "-0.414,-0.268,0.413",
+                "--free-orientation",
+                "--rbar-max",
+                "100",
+            ],
+            &["no rbar in [1e-3, 1e2]", "same for every rbar"],
+        ),
+        (
+            &[
+                "--goal",
+                "0.3,0.4,0.4",
+                "--v0",
+                "5,0,0",
+                "--rbar-max",
+                "100",
+            ],
+            &[
+                "start velocity already needs joint `shoulder_lift_joint`",
+                "whatever rbar",
+            ],
+        ),
+    ] {
+        let (code, out, err) = run(extra);
+        assert_eq!(code, 1, "{extra:?}: {out} {err}");
+        let last = err.lines().last().unwrap_or_default();
+        assert_eq!(
+            err.lines().filter(|l| !l.contains("warning")).count(),
+            1,
+            "{err}"
+        );
+        for n in needles {
+            assert!(last.contains(n), "{extra:?}: `{last}` lacks `{n}`");
+        }
+    }
+    for (extra, needle) in [
+        (&["--goal", "0.3,0.4"][..], "--goal"),
+        (&["--goal", "0.3,0.4,nan"], "--goal"),
+        (&["--goal", "0.3,0.4,0.4", "--rbar", "-1"], "--rbar"),
+        (&["--goal", "0.3,0.4,0.4", "--rbar", "0"], "--rbar"),
+        (&["--goal", "0.3,0.4,0.4", "--rate", "0"], "--rate"),
+    ] {
+        let (code, _, err) = run(extra);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+    }
+    let (code, _, err) = tangent(
+        &[
+            "move",
+            "--robot",
+            &ur,
+            "--q0",
+            "0,0,0",
+            "--goal",
+            "0.3,0.4,0.4",
+        ],
+        "",
+    );
+    assert_eq!(code, 2);
+    assert!(err.contains("--q0 has 3 values"), "{err}");
+}
+
+/// The same move on a planar two-link arm at scales from 1 mm to 10^7 m:
+/// every tolerance of the move is relative to the plan's size, so each
+/// succeeds and ends at the goal to the same relative accuracy.
+#[test]
+fn move_tolerances_are_relative_to_the_plans_size() {
+    let dir = std::env::temp_dir().join(format!("tangent-scale-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for scale in [1e-3, 1.0, 4e5, 1e7] {
+        let urdf = dir.join(format!("arm-{scale}.urdf"));
+        std::fs::write(
+            &urdf,
+            format!(
+                r#"<robot name="arm"><link name="base"/><link name="l1"/><link name="l2"/><link name="tip"/>
+                <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+                  <limit lower="-3" upper="3" effort="1" velocity="1e9"/></joint>
+                <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="{scale} 0 0"/><axis xyz="0 0 1"/>
+                  <limit lower="-3" upper="3" effort="1" velocity="1e9"/></joint>
+                <joint name="t" type="fixed"><parent link="l2"/><child link="tip"/><origin xyz="{scale} 0 0"/></joint></robot>"#
+            ),
+        )
+        .unwrap();
+        let (q1, q2) = (0.9f64, 1.2f64);
+        let goal = [
+            scale * (q1.cos() + (q1 + q2).cos()),
+            scale * (q1.sin() + (q1 + q2).sin()),
+            0.0,
+        ];
+        let goal = format!("{},{},{}", goal[0], goal[1], goal[2]);
+        let rbar = format!("{}", scale);
+        let (code, out, err) = tangent(
+            &[
+                "move",
+                "--robot",
+                urdf.to_str().unwrap(),
+                "--q0",
+                "0.3,0.5",
+                "--goal",
+                &goal,
+                "--free-orientation",
+                "--rbar",
+                &rbar,
+            ],
+            "",
+        );
+        assert_eq!(code, 0, "scale {scale}: {err}");
+        let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let error = s["max_position_error"].as_f64().unwrap();
+        assert!(error <= 1e-9 * 2.0 * scale, "scale {scale}: error {error}");
+        let q = s["q_final"].as_array().unwrap();
+        assert!(
+            (q[0].as_f64().unwrap() - q1).abs() < 1e-8,
+            "scale {scale}: {q:?}"
+        );
+        assert!(
+            (q[1].as_f64().unwrap() - q2).abs() < 1e-8,
+            "scale {scale}: {q:?}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

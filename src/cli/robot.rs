@@ -130,15 +130,27 @@ pub(super) fn info(
         },
         "workspace": {
             "samples": ws.samples,
+            "grid_cell": ws.cell,
             "min": ws.min.as_slice(),
             "max": ws.max.as_slice(),
             "max_reach": ws.max_reach,
+            "voids": ws.voids.map(|v| json!({
+                "first_axis": {"point": v.axis_point.as_slice(), "direction": v.axis_direction.as_slice(), "radius": v.axis_radius},
+                "shell": {"center": v.shell_center.as_slice(), "inner_radius": v.inner_radius},
+            })),
             "inner_ball": {
                 "center": ws.center.as_slice(),
                 "radius": ws.radius,
                 "plane_normal": ws.normal.map(|n| n.as_slice().to_vec()),
                 "coverage": ws.coverage,
+                "certified": ws.certified_points > 0,
                 "certified_points": ws.certified_points,
+                "certification": {
+                    "probes": ws.certification.probes,
+                    "near_surface": ws.certification.near_surface,
+                    "uniform": ws.certification.uniform,
+                    "where": "IK reached every point: the ball's points nearest the voids (first axis, shell centre) and 26 on its surface; uniform in its outer tenth; uniform in the ball. The ball is kept clear of the voids.",
+                },
             },
         },
     });
@@ -336,12 +348,23 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
             a.rate
         )));
     }
+    if let Some(path) = a.out {
+        super::check_writable(path)?;
+    }
     let (robot, mut chain) = load_chain(a.urdf, a.base, a.tip, &a.load)?;
-    chain.check_joints("q0", a.q0)?;
+    chain.check_joints("--q0", a.q0)?;
     if let Some(limits) = a.joint_accel {
-        chain
-            .set_acceleration_limits(limits)
-            .map_err(|e| CliError::Argument(format!("--joint-accel: {e}")))?;
+        chain.set_acceleration_limits(limits).map_err(|e| {
+            CliError::Argument(match e {
+                crate::RobotError::JointCount { got, expected, .. } => format!(
+                    "--joint-accel has {got} values but the chain has {expected} joints (give one for all, or one per joint)"
+                ),
+                crate::RobotError::InvalidValue { index, value, .. } => format!(
+                    "--joint-accel: value {index} must be positive and finite, got {value}"
+                ),
+                other => format!("--joint-accel: {other}"),
+            })
+        })?;
     }
     // The search samples at a multiple of the output rate, so every sample
     // of the trajectory written is one it checked.
@@ -384,6 +407,14 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
         ),
     };
     let p0 = chain.fk(a.q0)?.translation.vector;
+    if let Some(r) = a.rbar {
+        if !(r > 0.0 && r.is_finite()) {
+            return Err(CliError::Argument(format!(
+                "--rbar must be positive and finite, got {r}"
+            )));
+        }
+    }
+    check_reachable(&chain, a.q0, &p0, &goal, orientation)?;
     let (rbar, binding, evaluations) = match a.rbar {
         Some(r) => (r, None, 1),
         None => {
@@ -394,12 +425,20 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
             (found.rbar, found.binding, found.evaluations)
         }
     };
-    let plan = crate::solve(&(p0 - goal), &v0, rbar).map_err(crate::RobotError::from)?;
+    let plan = crate::solve(&(p0 - goal), &v0, rbar).map_err(|e| match e {
+        crate::SolveError::Input(crate::InputError::OutOfRange { .. }) => CliError::Argument(format!(
+            "the move from the start to --goal (with --v0) takes a time out of f64's range at rbar {rbar}"
+        )),
+        crate::SolveError::Input(crate::InputError::NonFinite { .. }) => CliError::Argument(
+            "--goal is too far from the start: their difference overflows".into(),
+        ),
+        other => CliError::Solve(other),
+    })?;
     if plan.t_final() * a.rate > 1e8 {
         return Err(CliError::Argument(format!(
             "{} samples requested (T = {} s at {} Hz); lower --rate",
-            plan.t_final() * a.rate,
-            plan.t_final(),
+            short(plan.t_final() * a.rate),
+            short(plan.t_final()),
             a.rate
         )));
     }
@@ -449,6 +488,71 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
             EXIT_RECORD_ERRORS
         },
     )
+}
+
+/// Four decimal places in [1e-3, 1e6), four significant digits in
+/// scientific notation outside.
+fn short(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        format!("{}", (x * 1e4).round() / 1e4)
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// Fails with [`CliError::Infeasible`] when IK finds no configuration with
+/// the tip at `goal` (with the orientation the move ends in, unless it is
+/// free), reporting how near it came; the path check comes later.
+fn check_reachable(
+    chain: &Chain,
+    q0: &[f64],
+    p0: &Vector3<f64>,
+    goal: &Vector3<f64>,
+    orientation: Orientation,
+) -> Result<(), CliError> {
+    // IK's rounding grows with the robot's size, not with the goal's
+    // distance (a goal far out of reach is still out of reach).
+    let size = chain.length_scale().max(p0.norm());
+    let options = IkOptions {
+        position_tolerance: crate::tolerances::TRACKING_POSITION * size,
+        ..IkOptions::default()
+    };
+    let g = format!(
+        "--goal ({}, {}, {})",
+        short(goal.x),
+        short(goal.y),
+        short(goal.z)
+    );
+    let position = ik::solve(chain, &Target::Position(*goal), Some(q0), &options)?;
+    if position.status != IkStatus::Converged {
+        // Scaled, so that a goal near f64's largest does not overflow.
+        let d = chain.fk(&position.q)?.translation.vector - goal;
+        let m = d.amax();
+        let distance = if m > 0.0 { m * (d / m).norm() } else { 0.0 };
+        return Err(CliError::Infeasible(format!(
+            "{g} is out of reach: the nearest tip position found is {} m away",
+            short(distance)
+        )));
+    }
+    let end = match orientation {
+        Orientation::Free => return Ok(()),
+        Orientation::Hold => chain.fk(q0)?.rotation,
+        Orientation::Slerp(q) => q,
+    };
+    let pose = Isometry3::from_parts(Translation3::from(*goal), end);
+    let posed = ik::solve(chain, &Target::Pose(pose), Some(q0), &options)?;
+    if posed.status != IkStatus::Converged {
+        let which = match orientation {
+            Orientation::Hold => "the start orientation held",
+            _ => "the --orientation asked for",
+        };
+        return Err(CliError::Infeasible(format!(
+            "{g} is within reach, but not with {which} (nearest: {} m, {} rad away); try --free-orientation",
+            short(posed.position_error),
+            short(posed.orientation_error)
+        )));
+    }
+    Ok(())
 }
 
 /// The collision model of `chain`, with the pairs disabled by the SRDF

@@ -13,6 +13,17 @@
 //! whole round succeeds. The result is the planner's workspace constraint
 //! ([`Workspace::contains`]); the tests check it again with fresh points.
 //!
+//! Random points rarely land in a thin void, so the voids a serial arm has
+//! by construction are found by optimisation instead ([`Voids`]): the tip's
+//! least distance from the first joint's axis (a cylinder round it is
+//! unreachable: 26.85 mm for the classic UR5) and from the shell's centre
+//! (the point of the first axis nearest the second). The ball is kept clear
+//! of both before it is certified, and the certification's points are
+//! concentrated where voids and the boundary are: the ball's points nearest
+//! the axis and the shell's centre, 26 points on its surface, points in its
+//! outer shell, and uniform points ([`Certification`] says how many of
+//! each).
+//!
 //! A planar chain's tip positions span a plane; the grid is then 2-D in that
 //! plane and the inner region is a disc in it.
 
@@ -27,7 +38,9 @@ use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 pub struct WorkspaceOptions {
     /// Joint-space samples.
     pub samples: usize,
-    /// Grid cells along the longest side of the samples' bounding box.
+    /// Grid cells along the longest side of the samples' bounding box; 0
+    /// (the default) chooses it from the samples ([`auto_resolution`]) so
+    /// that the grid is filled wherever the tip reaches.
     pub resolution: usize,
     /// Seed of the sample generator.
     pub seed: u64,
@@ -42,11 +55,71 @@ impl Default for WorkspaceOptions {
     fn default() -> Self {
         WorkspaceOptions {
             samples: 1_000_000,
-            resolution: 60,
+            resolution: 0,
             seed: 1,
             certify_points: 256,
             certify_rounds: 40,
         }
+    }
+}
+
+/// The voids a serial arm with a revolute first joint has by construction,
+/// found by multi-start Levenberg-Marquardt over the joint space (seeded by
+/// the samples nearest each void). A local minimum can only overstate a
+/// least distance, so excluding these radii is conservative either way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Voids {
+    /// A point of the first joint's axis (base frame).
+    pub axis_point: Vector3<f64>,
+    /// The first joint's unit axis (base frame).
+    pub axis_direction: Vector3<f64>,
+    /// The tip's least distance from that axis (m): the cylinder of this
+    /// radius round it is unreachable.
+    pub axis_radius: f64,
+    /// The shell's centre: the point of the first axis nearest the second
+    /// joint's axis (the shoulder), or `axis_point` when they are parallel.
+    pub shell_center: Vector3<f64>,
+    /// The tip's least distance from the shell's centre (m): the ball of
+    /// this radius about it is unreachable.
+    pub inner_radius: f64,
+}
+
+impl Voids {
+    /// The largest radius of a ball about `c` that stays out of every void
+    /// of positive radius (by [`VOID_MARGIN`] times `scale`); infinite when
+    /// the tip reaches both the axis and the shell's centre.
+    fn clearance(&self, c: &Vector3<f64>, scale: f64) -> f64 {
+        let margin = VOID_MARGIN * scale;
+        let mut r = f64::INFINITY;
+        if self.axis_radius > margin {
+            let off = c - self.axis_point;
+            let across = off - self.axis_direction * self.axis_direction.dot(&off);
+            r = r.min(across.norm() - self.axis_radius - margin);
+        }
+        if self.inner_radius > margin {
+            r = r.min((c - self.shell_center).norm() - self.inner_radius - margin);
+        }
+        r
+    }
+}
+
+/// How the inner ball was certified: points that inverse kinematics
+/// reached, by where they were drawn (all in the final ball).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Certification {
+    /// The ball's points nearest the voids (the first axis, the shell's
+    /// centre) and on its surface in 26 directions.
+    pub probes: usize,
+    /// Uniform in the ball's outer shell (the outer tenth of its radius).
+    pub near_surface: usize,
+    /// Uniform in the ball.
+    pub uniform: usize,
+}
+
+impl Certification {
+    /// All points reached.
+    pub fn total(&self) -> usize {
+        self.probes + self.near_surface + self.uniform
     }
 }
 
@@ -70,9 +143,14 @@ pub struct Workspace {
     pub normal: Option<Vector3<f64>>,
     /// Fraction of the samples inside the inner ball.
     pub coverage: f64,
-    /// Random points of the final ball that inverse kinematics reached
-    /// (all that were tried in the last round).
+    /// Points of the final ball that inverse kinematics reached (all that
+    /// were tried in the last round; 0 when no round succeeded).
     pub certified_points: usize,
+    /// Where those points were drawn.
+    pub certification: Certification,
+    /// The arm's voids by construction (excluded from the ball), when the
+    /// first joint is revolute.
+    pub voids: Option<Voids>,
     /// Points found unreachable while certifying (each shrank the ball).
     pub unreachable_points: usize,
     /// Grid cell size (m).
@@ -140,7 +218,7 @@ impl Workspace {
                 value: options.samples as f64,
             });
         }
-        if options.samples == 0 || options.resolution < 4 {
+        if options.samples == 0 || (options.resolution < 4 && options.resolution != 0) {
             return Err(RobotError::InvalidValue {
                 field: if options.samples == 0 {
                     "samples"
@@ -160,13 +238,34 @@ impl Workspace {
             .map(|j| sample_range(j.limits, chain.length_scale()))
             .collect();
         let mut points = Vec::with_capacity(options.samples);
+        let targets = void_targets(chain);
+        let mut seeds: Vec<Seeds> = targets.iter().map(|_| Seeds::default()).collect();
         for _ in 0..options.samples {
             for (v, &(lo, hi)) in q.iter_mut().zip(&ranges) {
                 *v = rng.uniform(lo, hi);
             }
             chain.kinematics_into(&q, &mut k);
-            points.push(k.position());
+            let p = k.position();
+            for (t, s) in targets.iter().zip(seeds.iter_mut()) {
+                s.offer(t.residual(&p).norm_squared(), &q);
+            }
+            points.push(p);
         }
+        let voids = (targets.len() == 2).then(|| {
+            let least = |t: &VoidTarget, s: &Seeds| {
+                s.best
+                    .iter()
+                    .map(|(_, q0)| least_distance(chain, t, q0, &ranges))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            Voids {
+                axis_point: targets[0].point,
+                axis_direction: targets[0].direction.unwrap_or_else(Vector3::z),
+                axis_radius: least(&targets[0], &seeds[0]),
+                shell_center: targets[1].point,
+                inner_radius: least(&targets[1], &seeds[1]),
+            }
+        });
         let first = if chain.dof() > 0 {
             chain.kinematics_into(&vec![0.0; chain.dof()], &mut k);
             k.origins[0]
@@ -197,16 +296,20 @@ impl Workspace {
         } else {
             Matrix3::identity()
         };
+        let kdim = if planar { 2 } else { 3 };
+        let resolution = match options.resolution {
+            0 => auto_resolution(options.samples, kdim),
+            r => r,
+        };
         let local: Vec<Vector3<f64>> = points.iter().map(|p| axes * p).collect();
         let (mut lmin, lmax) = bounds(&local);
         let extent = (lmax - lmin).max();
         let h = if extent > 0.0 {
-            extent / options.resolution as f64
+            extent / resolution as f64
         } else {
             1.0
         };
         let mut dims = [1usize; 3];
-        let kdim = if planar { 2 } else { 3 };
         for d in dims.iter_mut().take(kdim).enumerate() {
             let (i, d) = d;
             *d = (((lmax[i] - lmin[i]) / h).floor() as usize + 1).max(1);
@@ -234,45 +337,64 @@ impl Workspace {
         // lie) and 26 points on its surface, then random points; a point
         // that fails shrinks the ball, and the search goes on until a round
         // of points all succeed.
-        let candidates = cell_balls(&grid, h, kdim);
+        let mut candidates = cell_balls(&grid, h, kdim);
+        if let Some(v) = &voids {
+            // Keep every ball clear of the voids (a relative margin for the
+            // rounding of the least distances).
+            for (c, r) in candidates.iter_mut() {
+                *r = r.min(v.clearance(c, chain.length_scale()));
+            }
+            candidates.retain(|&(_, r)| r > 0.0);
+        }
         let normal = planar.then(|| axes.row(2).transpose());
         let mut unreachable = Vec::new();
-        let mut certified = 0;
+        let mut certification = Certification::default();
         let (mut center, mut radius) = best_ball(&candidates, &unreachable);
         let ik_options = IkOptions {
             restarts: 20,
             ..IkOptions::default()
         };
-        let first_axis = chain
-            .joints()
-            .first()
-            .filter(|j| !j.is_prismatic())
-            .map(|j| {
-                (
-                    j.origin.translation.vector,
-                    (j.origin.rotation * j.axis.into_inner()).normalize(),
-                )
-            });
+        let void_points: Vec<(Vector3<f64>, Option<Vector3<f64>>)> =
+            targets.iter().map(|t| (t.point, t.direction)).collect();
         for _round in 0..options.certify_rounds {
             let mut failed = false;
-            let probes = probe_points(&center, radius, first_axis, normal.as_ref());
-            let random = (0..options.certify_points)
-                .map(|_| center + random_in_ball(&mut rng, normal.as_ref()) * radius);
-            for p in probes.into_iter().chain(random) {
+            let mut reached = Certification::default();
+            let probes = probe_points(&center, radius, &void_points, normal.as_ref());
+            let shell = (0..options.certify_points).map(|_| {
+                let d = random_in_ball(&mut rng, normal.as_ref());
+                // Radially into the outer tenth, keeping the direction.
+                let n = d.norm().max(f64::MIN_POSITIVE);
+                center + d * (radius * (0.9 + 0.1 * n) / n)
+            });
+            let shell: Vec<_> = shell.collect();
+            let uniform: Vec<_> = (0..options.certify_points)
+                .map(|_| center + random_in_ball(&mut rng, normal.as_ref()) * radius)
+                .collect();
+            for (kind, p) in probes
+                .into_iter()
+                .map(|p| (0, p))
+                .chain(shell.into_iter().map(|p| (1, p)))
+                .chain(uniform.into_iter().map(|p| (2, p)))
+            {
                 let sol = ik::solve(chain, &Target::Position(p), None, &ik_options)?;
                 if sol.status == IkStatus::Converged {
-                    certified += 1;
+                    match kind {
+                        0 => reached.probes += 1,
+                        1 => reached.near_surface += 1,
+                        _ => reached.uniform += 1,
+                    }
                 } else {
                     unreachable.push(p);
                     failed = true;
                 }
             }
             if !failed {
+                certification = reached;
                 break;
             }
-            certified = 0;
             (center, radius) = best_ball(&candidates, &unreachable);
         }
+        let certified = certification.total();
         if certified == 0 {
             radius = 0.0;
         }
@@ -295,6 +417,8 @@ impl Workspace {
             normal,
             coverage: inside as f64 / n,
             certified_points: certified,
+            certification,
+            voids,
             unreachable_points: unreachable.len(),
             cell: h,
             grid,
@@ -443,13 +567,14 @@ fn best_ball(
 }
 
 /// Points of the ball (or disc, in the plane of `normal`) where sub-cell
-/// voids lie: the point nearest the first joint's axis `(point, direction)`
-/// and 26 points on the surface (directions of a cube's faces, edges and
-/// corners), each just inside.
+/// voids lie: its point nearest each of `voids` (a line `(point,
+/// Some(direction))` or a point `(point, None)`) and 26 points on the
+/// surface (directions of a cube's faces, edges and corners), each just
+/// inside.
 fn probe_points(
     center: &Vector3<f64>,
     radius: f64,
-    axis: Option<(Vector3<f64>, Vector3<f64>)>,
+    voids: &[(Vector3<f64>, Option<Vector3<f64>>)],
     normal: Option<&Vector3<f64>>,
 ) -> Vec<Vector3<f64>> {
     let inside = 0.999 * radius;
@@ -457,14 +582,14 @@ fn probe_points(
         Some(n) => d - n * n.dot(&d),
         None => d,
     };
-    let mut out = Vec::with_capacity(27);
-    if let Some((a, u)) = axis {
-        // The axis point nearest the centre, then towards it.
-        let foot = a + u * u.dot(&(center - a));
-        let to_axis = flat(foot - center);
-        let d = to_axis.norm();
+    let mut out = Vec::with_capacity(26 + voids.len());
+    for &(a, u) in voids {
+        // The void's point nearest the centre, then towards it.
+        let foot = u.map_or(a, |u| a + u * u.dot(&(center - a)));
+        let to_void = flat(foot - center);
+        let d = to_void.norm();
         if d > 0.0 {
-            out.push(center + to_axis * (d.min(inside) / d));
+            out.push(center + to_void * (d.min(inside) / d));
         }
     }
     for i in -1i32..=1 {
@@ -482,6 +607,167 @@ fn probe_points(
         }
     }
     out
+}
+
+/// Samples per grid cell of the bounding box that fill the grid where the
+/// tip reaches (measured: the Panda's and the classic UR5's inner radius
+/// settles once the grid has about this many samples per cell).
+pub const SAMPLES_PER_CELL: f64 = 20.0;
+
+/// Largest automatic resolution (cells along the longest side).
+pub const MAX_RESOLUTION: usize = 60;
+
+/// The grid resolution for `samples` joint-space samples on a grid of
+/// dimension `kdim` (3, or 2 for a planar workspace): `(samples /`
+/// [`SAMPLES_PER_CELL`]`)^(1/kdim)` cells along the longest side, 4 to
+/// [`MAX_RESOLUTION`].
+pub fn auto_resolution(samples: usize, kdim: usize) -> usize {
+    let r = (samples as f64 / SAMPLES_PER_CELL).powf(1.0 / kdim as f64);
+    (r.floor() as usize).clamp(4, MAX_RESOLUTION)
+}
+
+/// Balls keep this far (relative to the chain's length scale) from the
+/// voids' surfaces: the rounding of the least distances, with room to spare.
+const VOID_MARGIN: f64 = 1e-6;
+
+/// Samples kept per void as starts of the least-distance search.
+const VOID_SEEDS: usize = 8;
+
+/// A void's centre: the line `point + t direction`, or the point alone.
+struct VoidTarget {
+    point: Vector3<f64>,
+    direction: Option<Vector3<f64>>,
+}
+
+impl VoidTarget {
+    /// The tip's offset from the void's centre (across the line for a line).
+    fn residual(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        let d = p - self.point;
+        match self.direction {
+            Some(u) => d - u * u.dot(&d),
+            None => d,
+        }
+    }
+}
+
+/// The first joint's axis and the shell's centre on it (the point nearest
+/// the second joint's axis), both at the first joint's zero; empty unless
+/// the first joint is revolute.
+fn void_targets(chain: &Chain) -> Vec<VoidTarget> {
+    if chain.joints().first().is_none_or(|j| j.is_prismatic()) {
+        return Vec::new();
+    }
+    let mut k = chain.kinematics();
+    chain.kinematics_into(&vec![0.0; chain.dof()], &mut k);
+    let (a, u) = (k.origins[0], k.axes[0].normalize());
+    let center = match chain.joints().get(1) {
+        Some(second) if !second.is_prismatic() => {
+            let (b, v) = (k.origins[1], k.axes[1].normalize());
+            // Closest points of the two lines: the parameter on the first.
+            let w = a - b;
+            let (uv, uw, vw) = (u.dot(&v), u.dot(&w), v.dot(&w));
+            let den = 1.0 - uv * uv;
+            if den > 1e-12 {
+                a + u * ((uv * vw - uw) / den)
+            } else {
+                a
+            }
+        }
+        _ => a,
+    };
+    vec![
+        VoidTarget {
+            point: a,
+            direction: Some(u),
+        },
+        VoidTarget {
+            point: center,
+            direction: None,
+        },
+    ]
+}
+
+/// The [`VOID_SEEDS`] configurations with the smallest squared residual.
+#[derive(Default)]
+struct Seeds {
+    best: Vec<(f64, Vec<f64>)>,
+}
+
+impl Seeds {
+    fn offer(&mut self, f: f64, q: &[f64]) {
+        if self.best.len() < VOID_SEEDS {
+            self.best.push((f, q.to_vec()));
+        } else if let Some(worst) = self
+            .best
+            .iter_mut()
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .filter(|w| f < w.0)
+        {
+            worst.0 = f;
+            worst.1.copy_from_slice(q);
+        }
+    }
+}
+
+/// The tip's least distance from `target`, by Levenberg-Marquardt on the
+/// residual from `q0`, the joints kept within `ranges`.
+fn least_distance(chain: &Chain, target: &VoidTarget, q0: &[f64], ranges: &[(f64, f64)]) -> f64 {
+    use nalgebra::{DMatrix, DVector};
+    let n = chain.dof();
+    let mut k = chain.kinematics();
+    let mut q = q0.to_vec();
+    let mut jac = nalgebra::Matrix6xX::<f64>::zeros(n);
+    let eval = |q: &[f64], k: &mut super::chain::Kinematics| {
+        chain.kinematics_into(q, k);
+        target.residual(&k.position())
+    };
+    let mut r = eval(&q, &mut k);
+    let mut lambda: f64 = 1e-3;
+    for _ in 0..200 {
+        k.jacobian_into(&mut jac);
+        let jp = jac.fixed_rows::<3>(0).into_owned();
+        // The residual's Jacobian: the position Jacobian, projected across
+        // the line for a line.
+        let jr = match target.direction {
+            Some(u) => (Matrix3::identity() - u * u.transpose()) * &jp,
+            None => jp,
+        };
+        let g: DVector<f64> = jr.transpose() * r;
+        let h: DMatrix<f64> = jr.transpose() * &jr;
+        let mut improved = false;
+        while lambda < 1e12 {
+            let mut a = h.clone();
+            for i in 0..n {
+                a[(i, i)] += lambda * (1.0 + h[(i, i)]);
+            }
+            let Some(step) = a.cholesky().map(|c| c.solve(&(-&g))) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let trial: Vec<f64> = q
+                .iter()
+                .zip(step.iter())
+                .zip(ranges)
+                .map(|((v, d), &(lo, hi))| (v + d).clamp(lo, hi))
+                .collect();
+            let rt = eval(&trial, &mut k);
+            if rt.norm_squared() < r.norm_squared() {
+                let gain = r.norm_squared() - rt.norm_squared();
+                q = trial;
+                r = rt;
+                lambda = (lambda / 10.0).max(1e-12);
+                improved = gain > 1e-30 * (1.0 + r.norm_squared());
+                break;
+            }
+            lambda *= 10.0;
+        }
+        // Leave `k` at `q` for the next Jacobian.
+        r = eval(&q, &mut k);
+        if !improved {
+            break;
+        }
+    }
+    r.norm()
 }
 
 /// A ball is shrunk to this fraction of its distance to a point that
