@@ -173,7 +173,8 @@ fn forward_kinematics_agree_with_an_independent_composition() {
             let dr = ours.rotation.angle_to(&theirs.rotation);
             worst = worst.max(dp / chain.length_scale()).max(dr);
         }
-        assert!(worst < 1e-13, "{file}: {worst:e}");
+        println!("{file}: FK worst relative error {worst:.1e}");
+        assert!(worst < 1e-14, "{file}: {worst:e}");
     }
 }
 
@@ -195,6 +196,7 @@ fn inverse_kinematics_round_trips_on_every_file() {
                 assert!(chain.within_position_limits(&sol.q), "{file}");
             }
         }
+        println!("{file}: IK {converged}/{n} poses");
         assert!(converged >= n * 99 / 100, "{file}: {converged}/{n}");
     }
 }
