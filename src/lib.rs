@@ -34,6 +34,7 @@
 pub mod bench;
 pub mod cli;
 pub mod collision;
+pub mod constrained;
 pub mod dynamic;
 pub mod error;
 pub mod format;

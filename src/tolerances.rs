@@ -158,3 +158,16 @@ pub const PLANAR_SPREAD: f64 = 1e-9;
 
 /// How far a quaternion's norm in a scene or plan file may be from 1.
 pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+
+/// The constrained transcription's minimum-time search stops when its
+/// bracket is this small relative to its top (s/s), below the
+/// transcription's own error at practical step counts (1.7e-5 at 100 steps
+/// without constraints). Near the least feasible time Clarabel sometimes
+/// reports numerical trouble on a feasible time (counted as not feasible),
+/// so the time found is good to about 1e-5, not to this.
+pub const TRANSCRIPTION_TIME: f64 = 1e-6;
+
+/// A transcription's solution is accepted when forward evaluation finds
+/// its end state, `||r|| <= rbar` and every other constraint met to this
+/// (relative; Clarabel's own tolerances are about 1e-8).
+pub const TRANSCRIPTION_CHECK: f64 = 1e-6;

@@ -1,0 +1,449 @@
+//! The constrained transcription against independent answers: the exact
+//! solver (unconstrained, from above as N grows), closed forms along a line
+//! (speed-limited trapezoid, a terminal velocity), constraints that must
+//! hold between knots (dense forward evaluation), statuses and bad input.
+
+use nalgebra::Vector3;
+use tangent::constrained::{
+    plan, ConicStatus, Constraints, Method, Move, Region, TimeSearch, Transcription,
+    TranscriptionOptions,
+};
+
+fn with_steps(steps: usize) -> TranscriptionOptions {
+    TranscriptionOptions {
+        steps,
+        ..TranscriptionOptions::default()
+    }
+}
+
+fn rest_to_rest(start: Vector3<f64>, v0: Vector3<f64>, goal: Vector3<f64>, rbar: f64) -> Move<3> {
+    Move {
+        start,
+        start_velocity: v0,
+        goal,
+        goal_velocity: Vector3::zeros(),
+        rbar,
+    }
+}
+
+/// The transcription's minimum time with `steps` steps, checked by forward
+/// evaluation.
+fn minimum(m: &Move<3>, c: &Constraints<3>, steps: usize) -> f64 {
+    let t = Transcription::new(m.clone(), c.clone(), with_steps(steps)).unwrap();
+    let found = t.minimum_time().unwrap();
+    assert_eq!(found.status, TimeSearch::Converged);
+    let best = found.best.expect("a feasible time");
+    assert!(best.status.is_solved());
+    let check = t.check(&best, 20).unwrap();
+    assert!(check.holds(1e-6), "{check:?}");
+    best.t_final
+}
+
+/// Without extra constraints the transcription's minimum time is above the
+/// exact one and converges to it as N grows, like 1/N^2 (measured: the gap
+/// falls by about 4 each time N doubles, 2.7e-4 at 25 steps to 4.9e-6 at
+/// 200).
+#[test]
+fn unconstrained_transcription_converges_to_the_exact_time_from_above() {
+    let cases = [
+        (
+            Vector3::new(0.4, -0.2, 0.1),
+            Vector3::new(0.0, 0.5, 0.0),
+            2.0,
+        ),
+        (
+            Vector3::new(-1.0, 0.3, 0.6),
+            Vector3::new(0.8, 0.8, -0.4),
+            5.0,
+        ),
+    ];
+    let mut all = Vec::new();
+    for (w0, z0, rbar) in cases {
+        let m = rest_to_rest(w0, z0, Vector3::zeros(), rbar);
+        let exact = tangent::solve(&w0, &z0, rbar).unwrap().t_final();
+        let mut last = f64::INFINITY;
+        let mut gaps = Vec::new();
+        for steps in [25, 50, 100, 200] {
+            let t = minimum(&m, &Constraints::default(), steps);
+            let gap = (t - exact) / exact;
+            println!("N = {steps}: T = {t:.9} (exact {exact:.9}), relative gap {gap:.3e}");
+            assert!(gap > -2e-6, "below the exact time: {gap:e}");
+            assert!(t <= last * (1.0 + 2e-6), "not decreasing at N = {steps}");
+            last = t;
+            gaps.push(gap.max(1e-9));
+        }
+        // Converges like 1/N^2: 25 -> 200 steps divides the gap by about
+        // 64 (the bisection's 1e-6 blurs the last one).
+        assert!(gaps[3] < 1e-5, "{gaps:?}");
+        assert!(gaps[0] / gaps[3] > 40.0, "{gaps:?}");
+        all.push(gaps);
+    }
+    // The README's figures (the first case), to 10%.
+    for (gap, readme) in all[0].iter().zip([2.7e-4, 6.8e-5, 1.8e-5, 4.9e-6]) {
+        assert!((gap / readme - 1.0).abs() < 0.1, "{gap:e} vs {readme:e}");
+    }
+}
+
+/// The README's example: a speed bound and a wall across the exact path.
+#[test]
+fn the_readme_example_plans_by_transcription() {
+    let m = Move {
+        start: Vector3::new(1.0, 0.0, 0.0),
+        start_velocity: Vector3::new(0.0, 1.2, 0.0),
+        goal: Vector3::zeros(),
+        goal_velocity: Vector3::zeros(),
+        rbar: 2.0,
+    };
+    let c = Constraints {
+        speed: Some(1.3),
+        regions: vec![Region::HalfSpace {
+            normal: Vector3::y(),
+            offset: 0.4,
+        }],
+        ..Constraints::default()
+    };
+    let planned = plan(&m, &c, &TranscriptionOptions::default()).unwrap();
+    assert_eq!(planned.method(), Method::Transcription);
+    let t = planned.t_final().unwrap();
+    assert!((t - 1.8036).abs() < 1e-4, "{t}");
+}
+
+/// Along a line from rest to rest with `||v|| <= zbar < sqrt(d rbar)` the
+/// minimum time is the trapezoid's `d / zbar + zbar / rbar`.
+#[test]
+fn a_speed_bound_gives_the_trapezoid_along_a_line() {
+    let goal = Vector3::new(1.2, -0.6, 0.4);
+    let (rbar, zbar) = (2.0, 0.5);
+    let d = goal.norm();
+    assert!(zbar * zbar < d * rbar);
+    let trapezoid = d / zbar + zbar / rbar;
+    let m = rest_to_rest(Vector3::zeros(), Vector3::zeros(), goal, rbar);
+    let c = Constraints {
+        speed: Some(zbar),
+        ..Constraints::default()
+    };
+    let mut gaps = Vec::new();
+    for steps in [50, 200] {
+        let t = minimum(&m, &c, steps);
+        let gap = (t - trapezoid) / trapezoid;
+        println!("N = {steps}: T = {t:.9}, trapezoid {trapezoid:.9}, gap {gap:.3e}");
+        assert!(gap > -2e-6, "{gap}");
+        gaps.push(gap);
+    }
+    assert!(gaps[1] < 2e-3 && gaps[1] < gaps[0], "{gaps:?}");
+    assert!(
+        (gaps[1] / 7.3e-5 - 1.0).abs() < 0.1,
+        "README: {:e}",
+        gaps[1]
+    );
+    // The exact unconstrained solution breaks the bound, so `plan` uses the
+    // transcription and says so.
+    let planned = plan(&m, &c, &with_steps(100)).unwrap();
+    assert_eq!(planned.method(), Method::Transcription);
+    assert!(planned.t_final().unwrap() > trapezoid);
+}
+
+/// Along a line from rest, the least time to arrive at distance d with
+/// speed vf (bang-bang: up to vp, then down to vf, vp^2 = rbar d + vf^2/2).
+#[test]
+fn a_terminal_velocity_along_a_line_matches_the_closed_form() {
+    let dir = Vector3::new(0.6, 0.0, 0.8);
+    let (d, vf, rbar): (f64, f64, f64) = (1.5, 0.7, 3.0);
+    let vp = (rbar * d + 0.5 * vf * vf).sqrt();
+    let closed = vp / rbar + (vp - vf) / rbar;
+    let m = Move {
+        start: Vector3::zeros(),
+        start_velocity: Vector3::zeros(),
+        goal: dir * d,
+        goal_velocity: dir * vf,
+        rbar,
+    };
+    let t = minimum(&m, &Constraints::default(), 200);
+    let gap = (t - closed) / closed;
+    println!("terminal velocity: T = {t:.9}, closed form {closed:.9}, gap {gap:.3e}");
+    assert!(gap > -2e-6 && gap < 5e-3, "{gap}");
+    assert!((gap / 5.3e-6 - 1.0).abs() < 0.2, "README: {gap:e}");
+    // The exact solver cannot end moving: `plan` takes the transcription.
+    let planned = plan(&m, &Constraints::default(), &with_steps(50)).unwrap();
+    assert_eq!(planned.method(), Method::Transcription);
+}
+
+/// Constraints that the exact solution keeps: `plan` returns it, and the
+/// transcription with and without them agrees.
+#[test]
+fn inactive_constraints_change_nothing() {
+    let (w0, z0, rbar) = (
+        Vector3::new(0.4, -0.2, 0.1),
+        Vector3::new(0.0, 0.5, 0.0),
+        2.0,
+    );
+    let goal = Vector3::new(0.1, 0.2, 0.3);
+    let m = rest_to_rest(goal + w0, z0, goal, rbar);
+    let exact = tangent::solve(&w0, &z0, rbar).unwrap();
+    let peak = (0..=1000)
+        .map(|i| {
+            exact
+                .state(exact.t_final() * i as f64 / 1000.0)
+                .velocity
+                .norm()
+        })
+        .fold(0.0, f64::max);
+    let loose = Constraints {
+        speed: Some(2.0 * peak),
+        velocity_box: Some(Vector3::repeat(2.0 * peak)),
+        acceleration_box: Some(Vector3::repeat(2.0 * rbar)),
+        regions: vec![
+            Region::Ball {
+                center: goal,
+                radius: 5.0,
+            },
+            Region::Box {
+                min: goal - Vector3::repeat(3.0),
+                max: goal + Vector3::repeat(3.0),
+            },
+            Region::HalfSpace {
+                normal: Vector3::new(0.0, 0.0, 1.0),
+                offset: 10.0,
+            },
+        ],
+    };
+    let planned = plan(&m, &loose, &with_steps(100)).unwrap();
+    assert_eq!(planned.method(), Method::Exact);
+    assert_eq!(planned.t_final(), Some(exact.t_final()));
+    // Near the least feasible time the cone program's feasible set has
+    // almost no interior, and Clarabel reports numerical trouble on some
+    // feasible times (counted as not feasible): the searches agree to about
+    // 1e-5, below the discretisation error at 60 steps (5e-5).
+    let free = minimum(&m, &Constraints::default(), 60);
+    let constrained = minimum(&m, &loose, 60);
+    assert!(
+        ((free - constrained) / free).abs() <= 2e-5,
+        "{free} {constrained}"
+    );
+}
+
+/// A half-space cutting the exact path's bulge: the transcription keeps the
+/// path inside between knots too (dense forward evaluation), and pays for
+/// it in time.
+#[test]
+fn a_region_holds_between_knots() {
+    let (w0, z0, rbar) = (
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(0.0, 1.2, 0.0),
+        2.0,
+    );
+    let m = rest_to_rest(w0, z0, Vector3::zeros(), rbar);
+    let exact = tangent::solve(&w0, &z0, rbar).unwrap();
+    let bulge = (0..=1000)
+        .map(|i| exact.state(exact.t_final() * i as f64 / 1000.0).position.y)
+        .fold(0.0, f64::max);
+    // Any path rises at least the stopping distance z0y^2 / (2 rbar); the
+    // exact one rises more. A wall between the two binds and is feasible.
+    let stop = z0.y * z0.y / (2.0 * rbar);
+    assert!(bulge > 1.1 * stop, "{bulge} {stop}");
+    let wall = 0.5 * (stop + bulge);
+    let c = Constraints {
+        regions: vec![Region::HalfSpace {
+            normal: Vector3::new(0.0, 1.0, 0.0),
+            offset: wall,
+        }],
+        ..Constraints::default()
+    };
+    let t = Transcription::new(m.clone(), c.clone(), with_steps(80)).unwrap();
+    let found = t.minimum_time().unwrap();
+    let best = found.best.unwrap();
+    let check = t.check(&best, 250).unwrap();
+    assert!(check.constraint_excess <= 0.0, "{check:?}");
+    assert!(check.holds(1e-6), "{check:?}");
+    assert!(best.t_final > exact.t_final() * 1.01);
+    // The check fails what it must: a 1% larger control breaks the bound
+    // and misses the goal; a shifted wall is crossed.
+    let mut louder = best.clone();
+    for r in louder.accelerations.iter_mut() {
+        *r *= 1.01;
+    }
+    let bad = t.check(&louder, 250).unwrap();
+    assert!(bad.bound_excess > 5e-3 && bad.end_error > 1e-4, "{bad:?}");
+    assert!(!bad.holds(1e-6));
+    let lower_wall = Constraints {
+        regions: vec![Region::HalfSpace {
+            normal: Vector3::new(0.0, 1.0, 0.0),
+            offset: wall - 1e-3,
+        }],
+        ..Constraints::default()
+    };
+    let shifted = Transcription::new(m.clone(), lower_wall, with_steps(80)).unwrap();
+    assert!(shifted.check(&best, 250).unwrap().constraint_excess > 1e-4);
+    let peak = (0..=20_000)
+        .map(|i| {
+            best.state(best.t_final * i as f64 / 20_000.0)
+                .unwrap()
+                .position
+                .y
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(peak <= wall, "{peak} > {wall}");
+    // A wall below the stopping distance cannot be kept by any path; the
+    // knots alone would miss the first step's rise (with few long steps a
+    // wall-crossing first step has both knots inside), the sub-knots of
+    // the first and last steps see it.
+    let c = Constraints {
+        regions: vec![Region::HalfSpace {
+            normal: Vector3::new(0.0, 1.0, 0.0),
+            offset: 0.6 * stop,
+        }],
+        ..Constraints::default()
+    };
+    let t = Transcription::new(m, c, with_steps(80)).unwrap();
+    let found = t.minimum_time().unwrap();
+    assert_eq!(
+        found.status,
+        TimeSearch::Infeasible,
+        "{:?}",
+        found.best.map(|b| b.t_final)
+    );
+}
+
+/// Valid input that cannot be planned is a status, not an error.
+#[test]
+fn infeasible_moves_are_statuses() {
+    let m = rest_to_rest(
+        Vector3::zeros(),
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(1.0, 1.0, 0.0),
+        2.0,
+    );
+    for c in [
+        Constraints {
+            speed: Some(0.5),
+            ..Constraints::default()
+        },
+        Constraints {
+            regions: vec![Region::Ball {
+                center: Vector3::new(1.0, 1.0, 0.0),
+                radius: 0.5,
+            }],
+            ..Constraints::default()
+        },
+    ] {
+        let t = Transcription::new(m.clone(), c, with_steps(20)).unwrap();
+        let fixed = t.solve_at(3.0).unwrap();
+        assert_eq!(fixed.status, ConicStatus::Infeasible);
+        assert!(fixed.accelerations.is_empty() && fixed.state(1.0).is_none());
+        let found = t.minimum_time().unwrap();
+        assert_eq!(found.status, TimeSearch::Infeasible);
+        assert!(found.best.is_none());
+    }
+    // Too short a time for the move: Clarabel's certificate of infeasibility.
+    let t = Transcription::new(m.clone(), Constraints::default(), with_steps(20)).unwrap();
+    let fixed = t.solve_at(0.1).unwrap();
+    assert_eq!(
+        fixed.status,
+        ConicStatus::Infeasible,
+        "{}",
+        fixed.solver_status
+    );
+    assert_eq!(fixed.status.name(), "infeasible");
+}
+
+#[test]
+fn bad_input_is_rejected_with_the_field() {
+    let good = rest_to_rest(
+        Vector3::zeros(),
+        Vector3::zeros(),
+        Vector3::new(1.0, 0.0, 0.0),
+        2.0,
+    );
+    let bad_moves = [
+        (
+            Move {
+                rbar: 0.0,
+                ..good.clone()
+            },
+            "rbar",
+        ),
+        (
+            Move {
+                start: Vector3::new(f64::NAN, 0.0, 0.0),
+                ..good.clone()
+            },
+            "start[0]",
+        ),
+        (
+            Move {
+                goal_velocity: Vector3::new(0.0, f64::INFINITY, 0.0),
+                ..good.clone()
+            },
+            "goal_velocity[1]",
+        ),
+    ];
+    for (m, field) in bad_moves {
+        let e = Transcription::new(m, Constraints::default(), TranscriptionOptions::default())
+            .unwrap_err();
+        assert!(e.to_string().starts_with(field), "{e}");
+    }
+    let bad_constraints = [
+        (
+            Constraints {
+                speed: Some(-1.0),
+                ..Constraints::default()
+            },
+            "speed",
+        ),
+        (
+            Constraints {
+                velocity_box: Some(Vector3::new(1.0, 0.0, 1.0)),
+                ..Constraints::default()
+            },
+            "velocity_box[1]",
+        ),
+        (
+            Constraints {
+                regions: vec![Region::Box {
+                    min: Vector3::repeat(1.0),
+                    max: Vector3::repeat(0.0),
+                }],
+                ..Constraints::default()
+            },
+            "regions[0].max",
+        ),
+        (
+            Constraints {
+                regions: vec![Region::HalfSpace {
+                    normal: Vector3::zeros(),
+                    offset: 1.0,
+                }],
+                ..Constraints::default()
+            },
+            "regions[0].normal",
+        ),
+        (
+            Constraints {
+                regions: vec![Region::Ball {
+                    center: Vector3::zeros(),
+                    radius: f64::NAN,
+                }],
+                ..Constraints::default()
+            },
+            "regions[0].radius",
+        ),
+    ];
+    for (c, field) in bad_constraints {
+        let e = Transcription::new(good.clone(), c, TranscriptionOptions::default()).unwrap_err();
+        assert!(e.to_string().starts_with(field), "{e}");
+    }
+    for steps in [0, 100_001] {
+        let e = Transcription::new(good.clone(), Constraints::default(), with_steps(steps))
+            .unwrap_err();
+        assert!(e.to_string().starts_with("steps"), "{e}");
+    }
+    let t = Transcription::new(
+        good,
+        Constraints::default(),
+        TranscriptionOptions::default(),
+    )
+    .unwrap();
+    for bad_t in [0.0, -1.0, f64::NAN] {
+        assert!(t.solve_at(bad_t).is_err());
+    }
+}
