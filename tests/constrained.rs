@@ -163,9 +163,18 @@ fn a_terminal_velocity_along_a_line_matches_the_closed_form() {
     println!("terminal velocity: T = {t:.9}, closed form {closed:.9}, gap {gap:.3e}");
     assert!(gap > -2e-6 && gap < 5e-3, "{gap}");
     assert!((gap / 5.3e-6 - 1.0).abs() < 0.2, "README: {gap:e}");
-    // The exact solver cannot end moving: `plan` takes the transcription.
+    // Without constraints `plan` takes the exact terminal-velocity solution.
     let planned = plan(&m, &Constraints::default(), &with_steps(50)).unwrap();
+    assert_eq!(planned.method(), Method::Exact);
+    assert!((planned.t_final().unwrap() / closed - 1.0).abs() < 1e-12);
+    // With a speed bound below its peak speed, the transcription.
+    let slow = Constraints {
+        speed: Some(0.9 * vp),
+        ..Constraints::default()
+    };
+    let planned = plan(&m, &slow, &with_steps(50)).unwrap();
     assert_eq!(planned.method(), Method::Transcription);
+    assert!(planned.t_final().unwrap() > closed);
 }
 
 /// Constraints that the exact solution keeps: `plan` returns it, and the
@@ -446,4 +455,139 @@ fn bad_input_is_rejected_with_the_field() {
     for bad_t in [0.0, -1.0, f64::NAN] {
         assert!(t.solve_at(bad_t).is_err());
     }
+}
+
+/// Along a line from rest the exact least time to arrive at distance d
+/// with speed vf is `(2 vp - vf) / rbar`, `vp^2 = rbar d + vf^2 / 2`; the
+/// terminal solver reaches it to 1e-12, and its trajectory starts at the
+/// data and arrives at the goal with velocity vf.
+#[test]
+fn the_exact_terminal_velocity_time_along_a_line() {
+    use tangent::constrained::{solve_terminal, TerminalStatus};
+    let dir = Vector3::new(0.6, 0.0, 0.8);
+    for (d, vf, rbar) in [(1.5f64, 0.7f64, 3.0f64), (0.2, 0.5, 1.0), (10.0, 0.01, 0.5)] {
+        assert!(vf * vf <= 2.0 * rbar * d); // vp >= vf: up, then down
+        let vp = (rbar * d + 0.5 * vf * vf).sqrt();
+        let closed = (2.0 * vp - vf) / rbar;
+        let w0 = -dir * d;
+        let s = solve_terminal(&w0, &Vector3::zeros(), &(dir * vf), rbar).unwrap();
+        assert_eq!(s.status, TerminalStatus::Converged);
+        assert!(
+            ((s.t_final - closed) / closed).abs() < 1e-12,
+            "{} vs {closed}",
+            s.t_final
+        );
+        let (a, b) = (s.state(0.0), s.state(s.t_final));
+        assert!((a.position - w0).norm() < 1e-12 * d && a.velocity.norm() < 1e-12 * vp);
+        assert!(b.position.norm() < 1e-9 * d, "{:?}", b.position);
+        assert!((b.velocity - dir * vf).norm() < 1e-9 * vp);
+    }
+}
+
+/// Random 3-D data to random goal velocities: the trajectory starts at the
+/// data, ends at the goal with the goal velocity, uses the full bound while
+/// the moving-frame law runs (which `verify` certifies), and no earlier
+/// time on a fine grid is feasible (h(T) > T there); the transcription is
+/// above it and close.
+#[test]
+fn exact_terminal_velocity_solutions_verify_and_are_least() {
+    use tangent::constrained::solve_terminal;
+    use tangent::rng::SplitMix64;
+    let mut rng = SplitMix64::new(21);
+    let mut u = |lo: f64, hi: f64| rng.uniform(lo, hi);
+    for case in 0..200 {
+        let w0 = Vector3::new(u(-1.0, 1.0), u(-1.0, 1.0), u(-1.0, 1.0));
+        let z0 = Vector3::new(u(-1.0, 1.0), u(-1.0, 1.0), u(-1.0, 1.0));
+        let zf = Vector3::new(u(-1.0, 1.0), u(-1.0, 1.0), u(-1.0, 1.0));
+        let rbar = u(0.5, 3.0);
+        let s = solve_terminal(&w0, &z0, &zf, rbar).unwrap();
+        let t = s.t_final;
+        let size = w0.norm() + t * (z0.norm() + zf.norm()) + rbar * t * t;
+        let (a, b) = (s.state(0.0), s.state(t));
+        assert!((a.position - w0).norm() <= 1e-12 * size, "{case}");
+        assert!((a.velocity - z0).norm() * t <= 1e-12 * size, "{case}");
+        assert!(b.position.norm() <= 1e-9 * size, "{case}: {:?}", b.position);
+        assert!((b.velocity - zf).norm() * t <= 1e-9 * size, "{case}");
+        assert!(tangent::verify::verify(&s.moving).check().is_ok(), "{case}");
+        let h_end = s.moving.t_final();
+        assert!(h_end <= t * (1.0 + 1e-14), "{case}: {h_end} > {t}");
+        let r = s.state(0.5 * h_end).acceleration.norm();
+        assert!((r / rbar - 1.0).abs() < 1e-12, "{case}: {r}");
+        // Leastness on a grid: below T, every grid time is infeasible.
+        let z = z0 - zf;
+        for k in 0..2000 {
+            let tk = t * k as f64 / 2000.0;
+            let hk = tangent::solve(&(w0 + zf * tk), &z, rbar).unwrap().t_final();
+            assert!(hk > tk, "{case}: {tk} feasible before {t}");
+        }
+        if case < 5 {
+            let m = Move {
+                start: w0,
+                start_velocity: z0,
+                goal: Vector3::zeros(),
+                goal_velocity: zf,
+                rbar,
+            };
+            let tn = minimum(&m, &Constraints::default(), 200);
+            assert!(
+                tn >= t * (1.0 - 2e-6) && tn <= t * (1.0 + 1e-3),
+                "{case}: {tn} vs {t}"
+            );
+        }
+    }
+}
+
+/// A start next to the goal, moving at about the goal velocity: feasible
+/// early, then not, then for every later time. The grid scan of h(T) <= T
+/// sees the intervals; the solver returns the first one's start.
+#[test]
+fn a_feasible_set_of_several_intervals_gives_its_first_time() {
+    use tangent::constrained::solve_terminal;
+    // 0.3 s behind a point moving at zf, 1 mm to the side, about as fast:
+    // feasible near T = 0.3; after it h grows like 2 sqrt(T - 0.3), above T
+    // until about T = 3.7 (|zf| / rbar = 1 > 0.3), then below for good.
+    let zf = Vector3::new(1.0, 0.0, 0.0);
+    let w0 = Vector3::new(-0.3, 0.001, 0.0);
+    let z0 = Vector3::new(1.001, 0.0, 0.0005);
+    let rbar = 1.0;
+    let z = z0 - zf;
+    let feasible = |t: f64| tangent::solve(&(w0 + zf * t), &z, rbar).unwrap().t_final() <= t;
+    let grid: Vec<f64> = (0..=20_000).map(|k| 10.0 * k as f64 / 20_000.0).collect();
+    let mut intervals = Vec::new();
+    let mut inside = false;
+    for &t in &grid {
+        if feasible(t) != inside {
+            inside = !inside;
+            intervals.push(t);
+        }
+    }
+    assert!(
+        intervals.len() >= 3,
+        "expected feasible, infeasible, feasible: {intervals:?}"
+    );
+    println!("feasible set changes at {intervals:?}");
+    // The README's [0.28, 0.33] U [3.7, inf).
+    assert_eq!(intervals.len(), 3, "{intervals:?}");
+    for (got, readme) in intervals.iter().zip([0.28, 0.33, 3.7]) {
+        assert!((got - readme).abs() < 0.03, "{intervals:?}");
+    }
+    let s = solve_terminal(&w0, &z0, &zf, rbar).unwrap();
+    assert!(
+        (s.t_final - intervals[0]).abs() <= 1e-3,
+        "{} vs the grid's first feasible time {}",
+        s.t_final,
+        intervals[0]
+    );
+    assert!(s.t_final < intervals[1]);
+    // The transcription agrees (from above) and `plan` takes the exact one.
+    let m = Move {
+        start: w0,
+        start_velocity: z0,
+        goal: Vector3::zeros(),
+        goal_velocity: zf,
+        rbar,
+    };
+    let planned = plan(&m, &Constraints::default(), &with_steps(50)).unwrap();
+    assert_eq!(planned.method(), Method::Exact);
+    assert_eq!(planned.t_final(), Some(s.t_final));
 }

@@ -5,15 +5,20 @@
 //! No closed form covers these, so [`transcription`] writes the problem as
 //! a second-order cone program (piecewise-constant acceleration on `N`
 //! steps, the double integrator discretised exactly) and solves it with
-//! Clarabel; the minimum time is found by bisection on `T`. [`plan`] is the
-//! one entry point: it returns the exact solution ([`crate::solve`]) when
-//! no constraint binds it, since the constrained minimum time can only be
-//! larger, and the transcription otherwise, and says which it used.
+//! Clarabel; the minimum time is found by bisection on `T`. [`terminal`]
+//! solves the unconstrained move to a nonzero goal velocity exactly.
+//! [`plan`] is the one entry point: it returns the exact solution
+//! ([`crate::solve`] or [`solve_terminal`]) when no constraint binds it,
+//! since the constrained minimum time can only be larger, and the
+//! transcription otherwise, and says which it used.
 //!
 //! Everything here is in the base frame, with absolute positions (unlike
 //! [`crate::solve`], whose positions are relative to the goal).
 
+pub mod terminal;
 pub mod transcription;
+
+pub use terminal::{solve_terminal, TerminalSolution, TerminalStatus};
 
 pub use transcription::{
     Check, ConicStatus, FixedTime, MinimumTime, Sample, TimeSearch, Transcription,
@@ -144,6 +149,8 @@ impl Method {
 pub enum Planned<const D: usize> {
     /// The exact minimum-time solution (positions relative to the goal).
     Exact(crate::Solution<D>),
+    /// The exact minimum-time solution to a nonzero goal velocity.
+    ExactTerminal(Box<TerminalSolution<D>>),
     /// The transcription's minimum-time search.
     Transcription(Box<MinimumTime<D>>),
 }
@@ -152,7 +159,7 @@ impl<const D: usize> Planned<D> {
     /// Which method produced it.
     pub fn method(&self) -> Method {
         match self {
-            Planned::Exact(_) => Method::Exact,
+            Planned::Exact(_) | Planned::ExactTerminal(_) => Method::Exact,
             Planned::Transcription(_) => Method::Transcription,
         }
     }
@@ -161,6 +168,7 @@ impl<const D: usize> Planned<D> {
     pub fn t_final(&self) -> Option<f64> {
         match self {
             Planned::Exact(s) => Some(s.t_final()),
+            Planned::ExactTerminal(s) => Some(s.t_final),
             Planned::Transcription(m) => m.best.as_ref().map(|b| b.t_final),
         }
     }
@@ -171,19 +179,28 @@ impl<const D: usize> Planned<D> {
 /// are conservative).
 pub const EXACT_CHECK_SAMPLES: usize = 4096;
 
-/// Plans the move: the exact solution when the terminal velocity is zero
-/// and the exact solution keeps every constraint (then it is optimal for
-/// the constrained problem too), the transcription otherwise.
+/// Plans the move: the exact solution (to rest, [`crate::solve`], or to a
+/// goal velocity, [`solve_terminal`]) when it keeps every constraint (then
+/// it is optimal for the constrained problem too), the transcription
+/// otherwise.
 pub fn plan<const D: usize>(
     m: &Move<D>,
     constraints: &Constraints<D>,
     options: &TranscriptionOptions,
 ) -> Result<Planned<D>, ConstrainedError> {
     let t = Transcription::new(m.clone(), constraints.clone(), options.clone())?;
+    let w0 = m.start - m.goal;
     if m.goal_velocity == SVector::<f64, D>::zeros() {
-        let exact = crate::solve(&(m.start - m.goal), &m.start_velocity, m.rbar)?;
-        if exact_keeps(&exact, m, constraints) {
+        let exact = crate::solve(&w0, &m.start_velocity, m.rbar)?;
+        if exact_keeps(exact.t_final(), |t| exact.state(t), m, constraints) {
             return Ok(Planned::Exact(exact));
+        }
+    } else {
+        let exact = solve_terminal(&w0, &m.start_velocity, &m.goal_velocity, m.rbar)?;
+        if exact.status == TerminalStatus::Converged
+            && exact_keeps(exact.t_final, |t| exact.state(t), m, constraints)
+        {
+            return Ok(Planned::ExactTerminal(Box::new(exact)));
         }
     }
     Ok(Planned::Transcription(Box::new(t.minimum_time()?)))
@@ -193,7 +210,12 @@ pub fn plan<const D: usize>(
 /// [`EXACT_CHECK_SAMPLES`] samples, with the most that speed (`rbar dt`)
 /// and position (`rbar dt^2 / 8` off the chord) can change between them
 /// added.
-fn exact_keeps<const D: usize>(s: &crate::Solution<D>, m: &Move<D>, c: &Constraints<D>) -> bool {
+fn exact_keeps<const D: usize>(
+    tf: f64,
+    state: impl Fn(f64) -> crate::State<D>,
+    m: &Move<D>,
+    c: &Constraints<D>,
+) -> bool {
     // The control's direction turns along the move, so a box on the
     // acceleration is kept between samples only when the norm bound
     // implies it.
@@ -202,11 +224,10 @@ fn exact_keeps<const D: usize>(s: &crate::Solution<D>, m: &Move<D>, c: &Constrai
     {
         return false;
     }
-    let tf = s.t_final();
     let dt = tf / EXACT_CHECK_SAMPLES as f64;
     let (dv, dp) = (m.rbar * dt, m.rbar * dt * dt / 8.0);
     for i in 0..=EXACT_CHECK_SAMPLES {
-        let st = s.state(i as f64 * dt);
+        let st = state(i as f64 * dt);
         let (p, v) = (m.goal + st.position, st.velocity);
         if c.speed.is_some_and(|zbar| v.norm() + dv > zbar) {
             return false;

@@ -45,9 +45,25 @@ fn bench_constrained(c: &mut Criterion) {
     }
 }
 
+fn bench_terminal(c: &mut Criterion) {
+    let (w0, z0, zf) = (
+        Vector3::new(0.4, -0.2, 0.1),
+        Vector3::new(0.0, 0.5, 0.0),
+        Vector3::new(0.3, 0.3, -0.2),
+    );
+    let s = tangent::constrained::solve_terminal(&w0, &z0, &zf, 2.0).unwrap();
+    eprintln!(
+        "terminal velocity: T = {:.9} s after {} rest-to-rest solves",
+        s.t_final, s.evaluations
+    );
+    c.bench_function("terminal/solve_3d", |b| {
+        b.iter(|| tangent::constrained::solve_terminal(&w0, &z0, black_box(&zf), 2.0).unwrap())
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = bench_constrained
+    targets = bench_constrained, bench_terminal
 }
 criterion_main!(benches);
