@@ -591,3 +591,97 @@ fn a_feasible_set_of_several_intervals_gives_its_first_time() {
     assert_eq!(planned.method(), Method::Exact);
     assert_eq!(planned.t_final(), Some(s.t_final));
 }
+
+/// Via points: the legs chain (each ends where the next starts, at the
+/// passing velocity), every leg verifies, passing is faster than stopping,
+/// prescribed velocities are kept, and with the passing times fixed the
+/// transcription (a convex problem then, over all velocities) cannot do
+/// better: infeasible at 0.999 of the times, feasible at 1.01.
+#[test]
+fn via_points_chain_exact_legs_and_the_convex_check_agrees() {
+    use tangent::constrained::{plan_via, Via, ViaOptions};
+    let m = Move {
+        start: Vector3::new(0.0, 0.0, 0.0),
+        start_velocity: Vector3::zeros(),
+        goal: Vector3::new(1.0, 0.0, 0.0),
+        goal_velocity: Vector3::zeros(),
+        rbar: 2.0,
+    };
+    let vias = [
+        Via {
+            position: Vector3::new(0.3, 0.4, 0.0),
+            velocity: None,
+        },
+        Via {
+            position: Vector3::new(0.7, 0.4, 0.2),
+            velocity: None,
+        },
+    ];
+    let plan = plan_via(&m, &vias, &ViaOptions::default()).unwrap();
+    println!(
+        "via: T = {:.9} s passing, {:.9} s stopping, velocities {:?}, {} evaluations",
+        plan.t_final, plan.t_stopping, plan.velocities, plan.evaluations
+    );
+    assert!(plan.converged);
+    assert!(plan.t_final < 0.9 * plan.t_stopping);
+    // The README's figures.
+    assert!((plan.t_final - 2.1708).abs() < 1e-4 && (plan.t_stopping - 2.9835).abs() < 1e-4);
+    let points = [m.start, vias[0].position, vias[1].position, m.goal];
+    let speeds = [
+        m.start_velocity,
+        plan.velocities[0],
+        plan.velocities[1],
+        m.goal_velocity,
+    ];
+    for (k, leg) in plan.legs.iter().enumerate() {
+        let (a, b) = (leg.state(0.0), leg.state(leg.t_final));
+        assert!((a.position - (points[k] - points[k + 1])).norm() < 1e-12);
+        assert!((a.velocity - speeds[k]).norm() < 1e-12);
+        assert!(b.position.norm() < 1e-9 && (b.velocity - speeds[k + 1]).norm() < 1e-9);
+        assert!(tangent::verify::verify(&leg.moving).check().is_ok());
+    }
+    // The convex check at the passing times found.
+    let steps = 60;
+    let check_at = |scale: f64| {
+        let durations: Vec<f64> = plan
+            .legs
+            .iter()
+            .flat_map(|l| std::iter::repeat_n(scale * l.t_final / steps as f64, steps))
+            .collect();
+        let pins = [
+            tangent::constrained::Pin {
+                knot: steps,
+                position: vias[0].position,
+                velocity: None,
+            },
+            tangent::constrained::Pin {
+                knot: 2 * steps,
+                position: vias[1].position,
+                velocity: None,
+            },
+        ];
+        let t =
+            Transcription::new(m.clone(), Constraints::default(), with_steps(3 * steps)).unwrap();
+        t.solve_steps(&durations, &pins).unwrap().status
+    };
+    assert_eq!(check_at(0.999), ConicStatus::Infeasible);
+    assert!(check_at(1.01).is_solved());
+    // A prescribed passing velocity is kept, and costs time.
+    let fixed = [
+        Via {
+            velocity: Some(Vector3::zeros()),
+            ..vias[0]
+        },
+        vias[1],
+    ];
+    let stopped = plan_via(&m, &fixed, &ViaOptions::default()).unwrap();
+    assert_eq!(stopped.velocities[0], Vector3::zeros());
+    assert!(stopped.t_final > plan.t_final && stopped.t_final < plan.t_stopping);
+    // Bad via points are rejected with the field.
+    let bad = [Via {
+        position: Vector3::new(f64::NAN, 0.0, 0.0),
+        velocity: None,
+    }];
+    let e = plan_via(&m, &bad, &ViaOptions::default()).unwrap_err();
+    assert!(e.to_string().starts_with("vias[0].position"), "{e}");
+}

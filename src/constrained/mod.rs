@@ -6,7 +6,8 @@
 //! a second-order cone program (piecewise-constant acceleration on `N`
 //! steps, the double integrator discretised exactly) and solves it with
 //! Clarabel; the minimum time is found by bisection on `T`. [`terminal`]
-//! solves the unconstrained move to a nonzero goal velocity exactly.
+//! solves the unconstrained move to a nonzero goal velocity exactly, and
+//! [`via`] chains such moves through via points.
 //! [`plan`] is the one entry point: it returns the exact solution
 //! ([`crate::solve`] or [`solve_terminal`]) when no constraint binds it,
 //! since the constrained minimum time can only be larger, and the
@@ -17,11 +18,13 @@
 
 pub mod terminal;
 pub mod transcription;
+pub mod via;
 
 pub use terminal::{solve_terminal, TerminalSolution, TerminalStatus};
+pub use via::{plan_via, Via, ViaOptions, ViaPlan};
 
 pub use transcription::{
-    Check, ConicStatus, FixedTime, MinimumTime, Sample, TimeSearch, Transcription,
+    Check, ConicStatus, FixedTime, MinimumTime, Pin, Sample, TimeSearch, Transcription,
     TranscriptionOptions,
 };
 

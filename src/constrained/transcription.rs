@@ -136,6 +136,8 @@ pub struct FixedTime<const D: usize> {
     pub iterations: u32,
     /// The acceleration of each step (empty unless solved).
     pub accelerations: Vec<SVector<f64, D>>,
+    /// The duration of each step (s).
+    pub durations: Vec<f64>,
     start: SVector<f64, D>,
     start_velocity: SVector<f64, D>,
 }
@@ -161,11 +163,10 @@ impl<const D: usize> FixedTime<D> {
         if n == 0 {
             return None;
         }
-        let dt = self.t_final / n as f64;
         let t = t.clamp(0.0, self.t_final);
         let (mut p, mut v) = (self.start, self.start_velocity);
         let mut left = t;
-        for r in &self.accelerations {
+        for (r, &dt) in self.accelerations.iter().zip(&self.durations) {
             let s = left.min(dt);
             p += v * s + r * (0.5 * s * s);
             v += r * s;
@@ -291,6 +292,18 @@ impl Rows {
         }
         self.cones.push(cone);
     }
+}
+
+/// A knot held at a position (and a velocity, if given) in
+/// [`Transcription::solve_steps`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pin<const D: usize> {
+    /// The knot (1 to N - 1).
+    pub knot: usize,
+    /// Its position (m).
+    pub position: SVector<f64, D>,
+    /// Its velocity, if prescribed (m/s).
+    pub velocity: Option<SVector<f64, D>>,
 }
 
 /// Sub-steps of the first and the last step at which the regions are
@@ -425,9 +438,41 @@ impl<const D: usize> Transcription<D> {
     /// constant-acceleration steps taking exactly `t` seconds?
     pub fn solve_at(&self, t: f64) -> Result<FixedTime<D>, ConstrainedError> {
         positive("t", t)?;
-        let (m, c) = (&self.m, &self.c);
         let n = self.o.steps;
-        let dt = t / n as f64;
+        self.solve_steps(&vec![t / n as f64; n], &[])
+    }
+
+    /// The fixed-time problem on steps of the given durations, with knots
+    /// pinned (via points at fixed passing times). Pinned knots are data
+    /// like the ends; the regions are not imposed at them.
+    pub fn solve_steps(
+        &self,
+        durations: &[f64],
+        pins: &[Pin<D>],
+    ) -> Result<FixedTime<D>, ConstrainedError> {
+        let (m, c) = (&self.m, &self.c);
+        let n = durations.len();
+        if !(1..=MAX_STEPS).contains(&n) {
+            return Err(invalid(
+                "steps",
+                format!("must be 1 to {MAX_STEPS}, got {n}"),
+            ));
+        }
+        for (j, &d) in durations.iter().enumerate() {
+            positive(&format!("durations[{j}]"), d)?;
+        }
+        if let Some(p) = pins.iter().find(|p| p.knot == 0 || p.knot >= n) {
+            return Err(invalid(
+                "pins",
+                format!("knot {} is not an interior knot of {n} steps", p.knot),
+            ));
+        }
+        let t: f64 = durations.iter().sum();
+        let dt_of = |j: usize| durations[j];
+        let knot_margin = |k: usize| {
+            let d = dt_of(k - 1).max(dt_of(k));
+            m.rbar * d * d / 8.0
+        };
         // Unknowns: the accelerations r_j, then the interior knots' velocity
         // z_k and position p_k (k = 1..N-1); the end knots are data. With
         // the states as unknowns every row is short and the KKT system is
@@ -459,6 +504,7 @@ impl<const D: usize> Transcription<D> {
         // z_{j+1} = z_j + dt r_j, p_{j+1} = p_j + dt z_j + dt^2 / 2 r_j.
         let mut dynamics = Vec::with_capacity(2 * n * D);
         for j in 0..n {
+            let dt = dt_of(j);
             for i in 0..D {
                 let (c1, mut t1) = velocity(j + 1, i);
                 let (c0, t0) = velocity(j, i);
@@ -495,9 +541,10 @@ impl<const D: usize> Transcription<D> {
         // knots are fixed data (a start near a wall, moving towards it,
         // would otherwise leave between knots 0 and 1).
         if !c.regions.is_empty() {
-            let sub_margin = self.margin(t) / (END_SUBSTEPS * END_SUBSTEPS) as f64;
             let ends: &[usize] = if n == 1 { &[0] } else { &[0, n - 1] };
             for &step in ends {
+                let dt = dt_of(step);
+                let sub_margin = m.rbar * dt * dt / (8 * END_SUBSTEPS * END_SUBSTEPS) as f64;
                 for q in 1..END_SUBSTEPS {
                     let s = dt * q as f64 / END_SUBSTEPS as f64;
                     // p_step + z_step s + r_step s^2 / 2, axis by axis.
@@ -531,10 +578,24 @@ impl<const D: usize> Transcription<D> {
                 }
                 rows.cone(SupportedConeT::NonnegativeConeT(r.len()), r);
             }
-            let margin = self.margin(t);
+            if pins.iter().any(|p| p.knot == k) {
+                continue;
+            }
+            let margin = knot_margin(k);
             for region in &c.regions {
                 region_rows(&mut rows, region, margin, |i| position(k, i));
             }
+        }
+        // Pinned knots.
+        for pin in pins {
+            let k = pin.knot;
+            let mut r: Vec<(f64, Vec<(usize, f64)>)> = (0..D)
+                .map(|i| (-pin.position[i], vec![(pcol(k, i), 1.0)]))
+                .collect();
+            if let Some(v) = &pin.velocity {
+                r.extend((0..D).map(|i| (-v[i], vec![(zcol(k, i), 1.0)])));
+            }
+            rows.cone(SupportedConeT::ZeroConeT(r.len()), r);
         }
         let fixed_ends_allowed = self.ends_allowed();
         let infeasible = |why: &str| FixedTime {
@@ -543,6 +604,7 @@ impl<const D: usize> Transcription<D> {
             solver_status: why.to_string(),
             iterations: 0,
             accelerations: Vec::new(),
+            durations: durations.to_vec(),
             start: m.start,
             start_velocity: m.start_velocity,
         };
@@ -556,7 +618,7 @@ impl<const D: usize> Transcription<D> {
             rows.n,
             (0..n * D).collect(),
             (0..n * D).collect(),
-            vec![2.0 * dt; n * D],
+            (0..n * D).map(|c| 2.0 * dt_of(c / D)).collect(),
         );
         let q = vec![0.0; rows.n];
         let settings = DefaultSettingsBuilder::default()
@@ -581,6 +643,7 @@ impl<const D: usize> Transcription<D> {
             solver_status: format!("{:?}", solver.solution.status),
             iterations: solver.solution.iterations,
             accelerations,
+            durations: durations.to_vec(),
             start: m.start,
             start_velocity: m.start_velocity,
         })
@@ -747,11 +810,10 @@ impl<const D: usize> Transcription<D> {
             }
             e
         };
-        let dt = f.t_final / f.accelerations.len() as f64;
         let per_step = per_step.max(1);
         let (mut p, mut v) = (m.start, m.start_velocity);
         let mut constraint_excess = at_knot(&v);
-        for r in &f.accelerations {
+        for (r, &dt) in f.accelerations.iter().zip(&f.durations) {
             if let Some(b) = &c.acceleration_box {
                 constraint_excess =
                     (0..D).fold(constraint_excess, |e, i| e.max(r[i].abs() / b[i] - 1.0));
