@@ -26,6 +26,17 @@ fn rest_to_rest(start: Vector3<f64>, v0: Vector3<f64>, goal: Vector3<f64>, rbar:
     }
 }
 
+/// A move from `(w0, z0)` to the origin, arriving with velocity `zf`.
+fn to_origin(w0: Vector3<f64>, z0: Vector3<f64>, zf: Vector3<f64>, rbar: f64) -> Move<3> {
+    Move {
+        start: w0,
+        start_velocity: z0,
+        goal: Vector3::zeros(),
+        goal_velocity: zf,
+        rbar,
+    }
+}
+
 /// The transcription's minimum time with `steps` steps, checked by forward
 /// evaluation.
 fn minimum(m: &Move<3>, c: &Constraints<3>, steps: usize) -> f64 {
@@ -521,13 +532,7 @@ fn exact_terminal_velocity_solutions_verify_and_are_least() {
             assert!(hk > tk, "{case}: {tk} feasible before {t}");
         }
         if case < 5 {
-            let m = Move {
-                start: w0,
-                start_velocity: z0,
-                goal: Vector3::zeros(),
-                goal_velocity: zf,
-                rbar,
-            };
+            let m = to_origin(w0, z0, zf, rbar);
             let tn = minimum(&m, &Constraints::default(), 200);
             assert!(
                 tn >= t * (1.0 - 2e-6) && tn <= t * (1.0 + 1e-3),
@@ -579,14 +584,8 @@ fn a_feasible_set_of_several_intervals_gives_its_first_time() {
         intervals[0]
     );
     assert!(s.t_final < intervals[1]);
-    // The transcription agrees (from above) and `plan` takes the exact one.
-    let m = Move {
-        start: w0,
-        start_velocity: z0,
-        goal: Vector3::zeros(),
-        goal_velocity: zf,
-        rbar,
-    };
+    // `plan` takes the exact solution.
+    let m = to_origin(w0, z0, zf, rbar);
     let planned = plan(&m, &Constraints::default(), &with_steps(50)).unwrap();
     assert_eq!(planned.method(), Method::Exact);
     assert_eq!(planned.t_final(), Some(s.t_final));
