@@ -77,27 +77,16 @@ impl SolveError {
     }
 }
 
-/// Errors from loading a robot model and from its kinematics
-/// ([`crate::robot`]).
+/// Errors of a robot model's use: chains, kinematics, inverse kinematics,
+/// motion and the automatic bound ([`crate::robot`]). Loading has its own
+/// [`LoadError`](crate::robot::LoadError), next to the loader, wrapped here
+/// as [`RobotError::Load`] where both can occur.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum RobotError {
-    /// The URDF file could not be read.
-    #[error("cannot read {path}: {source}")]
-    Io {
-        /// The file.
-        path: std::path::PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// The URDF is not well-formed XML or does not follow the URDF schema.
-    #[error("malformed URDF {path}: {message}")]
-    Parse {
-        /// The file (`<string>` when parsed from memory).
-        path: std::path::PathBuf,
-        /// The parser's message.
-        message: String,
-    },
+    /// The URDF could not be loaded ([`crate::robot::LoadError`]).
+    #[error(transparent)]
+    Load(#[from] crate::robot::LoadError),
     /// A link name is not in the model (named by a joint or requested).
     #[error("unknown link `{link}` ({context})")]
     UnknownLink {
@@ -105,38 +94,6 @@ pub enum RobotError {
         link: String,
         /// Where it was named.
         context: String,
-    },
-    /// Two links or two joints share a name.
-    #[error("duplicate {kind} name `{name}`")]
-    DuplicateName {
-        /// `"link"` or `"joint"`.
-        kind: &'static str,
-        /// The repeated name.
-        name: String,
-    },
-    /// A link has two parent joints.
-    #[error(
-        "link `{link}` has two parent joints (`{first}` and `{second}`): the model is not a tree"
-    )]
-    TwoParents {
-        /// The child link.
-        link: String,
-        /// The first parent joint.
-        first: String,
-        /// The second parent joint.
-        second: String,
-    },
-    /// The joints form a cycle (no root, or links not connected to the root).
-    #[error("the joints form a cycle through link `{link}`")]
-    Cycle {
-        /// A link on the cycle.
-        link: String,
-    },
-    /// More than one link has no parent, so the model is not one tree.
-    #[error("the model has {} root links ({}): it must be one tree", roots.len(), short_list(roots))]
-    MultipleRoots {
-        /// The links without a parent.
-        roots: Vec<String>,
     },
     /// A joint on the chain has a type the kinematics does not handle
     /// (floating, planar, spherical), or is a mimic joint (`kind` then
@@ -147,37 +104,6 @@ pub enum RobotError {
         joint: String,
         /// Its type as written in the URDF.
         kind: String,
-    },
-    /// A joint's numbers are invalid (non-finite origin, zero axis,
-    /// `lower > upper`, non-positive velocity limit, ...).
-    #[error("joint `{joint}`: invalid {field} {value}")]
-    InvalidJoint {
-        /// The joint.
-        joint: String,
-        /// What is wrong, e.g. `"velocity limit"`.
-        field: &'static str,
-        /// The offending value.
-        value: f64,
-    },
-    /// A collision shape's size is not positive and finite.
-    #[error("link `{link}`: invalid collision geometry ({field} = {value})")]
-    InvalidGeometry {
-        /// The link.
-        link: String,
-        /// The offending field.
-        field: &'static str,
-        /// The offending value.
-        value: f64,
-    },
-    /// A mesh file named by the URDF does not exist.
-    #[error("link `{link}`: mesh `{filename}` not found (looked for {})", tried.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "))]
-    MissingMesh {
-        /// The link.
-        link: String,
-        /// The file name as written in the URDF.
-        filename: String,
-        /// Every path that was tried.
-        tried: Vec<std::path::PathBuf>,
     },
     /// The requested base link is not an ancestor of the tip link.
     #[error("link `{base}` is not an ancestor of `{tip}`: no serial chain from base to tip")]
@@ -241,20 +167,6 @@ pub enum RobotError {
     /// The Cartesian solve failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
-    /// The file is xacro (a macro language over URDF), not URDF.
-    #[error("{path}: this is a xacro file: expand it first with `xacro FILE > FILE.urdf`, then load the .urdf")]
-    Xacro {
-        /// The file (`<string>` when parsed from memory).
-        path: std::path::PathBuf,
-    },
-    /// The URDF's XML is nested deeper than the loader reads.
-    #[error("{path}: XML nested more than {limit} elements deep")]
-    TooDeep {
-        /// The file (`<string>` when parsed from memory).
-        path: std::path::PathBuf,
-        /// The deepest nesting read.
-        limit: usize,
-    },
     /// An input or output would need more memory than the library allows.
     #[error("{what} would take {bytes} bytes, above the limit of {limit}; {advice}")]
     TooLarge {
@@ -284,17 +196,9 @@ impl RobotError {
     /// A short machine-readable name of the error kind, used in JSON records.
     pub fn kind(&self) -> &'static str {
         match self {
-            RobotError::Io { .. } => "io",
-            RobotError::Parse { .. } => "parse",
+            RobotError::Load(e) => e.kind(),
             RobotError::UnknownLink { .. } => "unknown_link",
-            RobotError::DuplicateName { .. } => "duplicate_name",
-            RobotError::TwoParents { .. } => "two_parents",
-            RobotError::Cycle { .. } => "cycle",
-            RobotError::MultipleRoots { .. } => "multiple_roots",
             RobotError::UnsupportedJoint { .. } => "unsupported_joint",
-            RobotError::InvalidJoint { .. } => "invalid_joint",
-            RobotError::InvalidGeometry { .. } => "invalid_geometry",
-            RobotError::MissingMesh { .. } => "missing_mesh",
             RobotError::NotAChain { .. } => "not_a_chain",
             RobotError::AmbiguousTip { .. } => "ambiguous_tip",
             RobotError::JointCount { .. } => "joint_count",
@@ -303,8 +207,6 @@ impl RobotError {
             RobotError::TrackingLost { .. } => "tracking_lost",
             RobotError::Solve(e) => e.kind(),
             RobotError::NoFeasibleRbar { .. } => "no_feasible_rbar",
-            RobotError::TooDeep { .. } => "too_deep",
-            RobotError::Xacro { .. } => "xacro",
             RobotError::TooLarge { .. } => "too_large",
         }
     }
@@ -312,7 +214,7 @@ impl RobotError {
 
 /// At most eight names, then how many more: keeps a message on one
 /// readable line for models with thousands of links.
-fn short_list(names: &[String]) -> String {
+pub(crate) fn short_list(names: &[String]) -> String {
     const SHOWN: usize = 8;
     if names.len() <= SHOWN {
         names.join(", ")

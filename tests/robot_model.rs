@@ -2,10 +2,11 @@
 //! what is wrong, and mesh paths resolve without ROS.
 
 use std::path::{Path, PathBuf};
+use tangent::robot::LoadError;
 use tangent::robot::{LoadOptions, Robot, Shape};
 use tangent::RobotError;
 
-fn load(text: &str) -> Result<Robot, RobotError> {
+fn load(text: &str) -> Result<Robot, LoadError> {
     Robot::from_urdf_str(text, Path::new("/nonexistent"), &LoadOptions::default())
 }
 
@@ -89,7 +90,7 @@ fn structural_errors_name_the_offending_link_or_joint() {
     ))
     .unwrap_err();
     assert!(
-        matches!(&e, RobotError::UnknownLink { link, .. } if link == "c"),
+        matches!(&e, LoadError::UnknownLink { link, .. } if link == "c"),
         "{e}"
     );
 
@@ -108,7 +109,7 @@ fn structural_errors_name_the_offending_link_or_joint() {
       <joint name="j2" type="fixed"><parent link="b"/><child link="c"/></joint></robot>"#;
     let e = load(two).unwrap_err();
     assert!(
-        matches!(&e, RobotError::TwoParents { link, .. } if link == "c"),
+        matches!(&e, LoadError::TwoParents { link, .. } if link == "c"),
         "{e}"
     );
 
@@ -192,7 +193,7 @@ fn invalid_numbers_are_rejected_with_the_value() {
       <sphere radius="-0.1"/></geometry></collision></link></robot>"#;
     let e = load(radius).unwrap_err();
     assert!(
-        matches!(&e, RobotError::InvalidGeometry { value, .. } if *value == -0.1),
+        matches!(&e, LoadError::InvalidGeometry { value, .. } if *value == -0.1),
         "{e}"
     );
     // A continuous joint without <limit> is unlimited.
@@ -259,7 +260,7 @@ fn mesh_paths_resolve_without_ros_and_missing_meshes_name_the_path() {
     )
     .unwrap_err();
     match &e {
-        RobotError::MissingMesh {
+        LoadError::MissingMesh {
             link,
             filename,
             tried,
@@ -443,7 +444,7 @@ fn a_missing_axis_is_x_and_a_zero_axis_is_an_error() {
     ))
     .unwrap_err();
     assert!(
-        matches!(&e, RobotError::InvalidJoint { joint, field, .. } if joint == "j" && *field == "axis length"),
+        matches!(&e, LoadError::InvalidJoint { joint, field, .. } if joint == "j" && *field == "axis length"),
         "{e}"
     );
 }
@@ -554,7 +555,7 @@ fn packages_resolve_however_the_urdf_path_is_spelled() {
     )
     .unwrap();
     let e = Robot::from_file(base.join("desc/urdf/missing.urdf")).unwrap_err();
-    let RobotError::MissingMesh { tried, .. } = &e else {
+    let LoadError::MissingMesh { tried, .. } = &e else {
         panic!("{e}")
     };
     let unique: std::collections::HashSet<_> = tried.iter().collect();

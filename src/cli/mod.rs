@@ -338,9 +338,12 @@ pub enum CliError {
     /// An argument is out of range.
     #[error("{0}")]
     Argument(String),
-    /// The robot model could not be loaded or used.
+    /// The robot model could not be used.
     #[error("{0}")]
     Robot(#[from] crate::RobotError),
+    /// The robot model could not be loaded.
+    #[error("{0}")]
+    Load(#[from] crate::robot::LoadError),
     /// Collision geometry, a scene or an SRDF could not be built.
     #[error("{0}")]
     Collision(#[from] crate::CollisionError),

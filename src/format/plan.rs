@@ -272,7 +272,8 @@ impl PlanFile {
             path: self.path.clone(),
             source: e,
         };
-        let robot = Robot::from_file_with(&self.robot, &load).map_err(|e| at(e.into()))?;
+        let robot = Robot::from_file_with(&self.robot, &load)
+            .map_err(|e| at(crate::RobotError::from(e).into()))?;
         let base = self
             .base
             .clone()

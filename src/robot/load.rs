@@ -14,10 +14,147 @@
 //!   The first that exists wins.
 
 use super::{Collision, Joint, JointKind, Limits, Link, Robot, Shape};
-use crate::error::RobotError;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+
+/// Why a URDF could not be loaded (the model layer's errors; kinematics and
+/// motion errors are [`RobotError`](crate::RobotError), which wraps these as
+/// [`RobotError::Load`](crate::RobotError::Load)).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoadError {
+    /// The URDF file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The URDF is not well-formed XML or does not follow the URDF schema.
+    #[error("malformed URDF {path}: {message}")]
+    Parse {
+        /// The file (`<string>` when parsed from memory).
+        path: std::path::PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// Two links or two joints share a name.
+    #[error("duplicate {kind} name `{name}`")]
+    DuplicateName {
+        /// `"link"` or `"joint"`.
+        kind: &'static str,
+        /// The repeated name.
+        name: String,
+    },
+    /// A link has two parent joints.
+    #[error(
+        "link `{link}` has two parent joints (`{first}` and `{second}`): the model is not a tree"
+    )]
+    TwoParents {
+        /// The child link.
+        link: String,
+        /// The first parent joint.
+        first: String,
+        /// The second parent joint.
+        second: String,
+    },
+    /// The joints form a cycle (no root, or links not connected to the root).
+    #[error("the joints form a cycle through link `{link}`")]
+    Cycle {
+        /// A link on the cycle.
+        link: String,
+    },
+    /// More than one link has no parent, so the model is not one tree.
+    #[error("the model has {} root links ({}): it must be one tree", roots.len(), crate::error::short_list(roots))]
+    MultipleRoots {
+        /// The links without a parent.
+        roots: Vec<String>,
+    },
+    /// A joint's numbers are invalid (non-finite origin, zero axis,
+    /// `lower > upper`, non-positive velocity limit, ...).
+    #[error("joint `{joint}`: invalid {field} {value}")]
+    InvalidJoint {
+        /// The joint.
+        joint: String,
+        /// What is wrong, e.g. `"velocity limit"`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A collision shape's size is not positive and finite.
+    #[error("link `{link}`: invalid collision geometry ({field} = {value})")]
+    InvalidGeometry {
+        /// The link.
+        link: String,
+        /// The offending field.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A mesh file named by the URDF does not exist.
+    #[error("link `{link}`: mesh `{filename}` not found (looked for {})", tried.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "))]
+    MissingMesh {
+        /// The link.
+        link: String,
+        /// The file name as written in the URDF.
+        filename: String,
+        /// Every path that was tried.
+        tried: Vec<std::path::PathBuf>,
+    },
+    /// The file is xacro (a macro language over URDF), not URDF.
+    #[error("{path}: this is a xacro file: expand it first with `xacro FILE > FILE.urdf`, then load the .urdf")]
+    Xacro {
+        /// The file (`<string>` when parsed from memory).
+        path: std::path::PathBuf,
+    },
+    /// The URDF's XML is nested deeper than the loader reads.
+    #[error("{path}: XML nested more than {limit} elements deep")]
+    TooDeep {
+        /// The file (`<string>` when parsed from memory).
+        path: std::path::PathBuf,
+        /// The deepest nesting read.
+        limit: usize,
+    },
+    /// A joint names a link that is not in the model.
+    #[error("unknown link `{link}` ({context})")]
+    UnknownLink {
+        /// The name that was not found.
+        link: String,
+        /// Where it was named.
+        context: String,
+    },
+    /// The file is larger than the loader reads.
+    #[error("the URDF file would take {bytes} bytes, above the limit of {limit}; split the model or simplify its geometry")]
+    TooLarge {
+        /// Its size.
+        bytes: u64,
+        /// [`MAX_URDF_BYTES`].
+        limit: u64,
+    },
+}
+
+impl LoadError {
+    /// A short machine-readable name of the error kind, used in JSON records.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            LoadError::Io { .. } => "io",
+            LoadError::Parse { .. } => "parse",
+            LoadError::DuplicateName { .. } => "duplicate_name",
+            LoadError::TwoParents { .. } => "two_parents",
+            LoadError::Cycle { .. } => "cycle",
+            LoadError::MultipleRoots { .. } => "multiple_roots",
+            LoadError::InvalidJoint { .. } => "invalid_joint",
+            LoadError::InvalidGeometry { .. } => "invalid_geometry",
+            LoadError::MissingMesh { .. } => "missing_mesh",
+            LoadError::Xacro { .. } => "xacro",
+            LoadError::TooDeep { .. } => "too_deep",
+            LoadError::UnknownLink { .. } => "unknown_link",
+            LoadError::TooLarge { .. } => "too_large",
+        }
+    }
+}
 
 /// Something in a model that loads but that the user should know.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -70,7 +207,7 @@ impl std::fmt::Display for LoadWarning {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum MissingMeshes {
-    /// A [`RobotError::MissingMesh`] naming the paths tried (the default).
+    /// A [`LoadError::MissingMesh`] naming the paths tried (the default).
     #[default]
     Error,
     /// Drop that collision element, with a [`LoadWarning::MeshesSkipped`].
@@ -110,18 +247,16 @@ pub const MAX_XML_DEPTH: usize = 256;
 pub const MAX_URDF_BYTES: u64 = 16 << 20;
 
 /// Reads `path` and builds the model.
-pub fn from_file(path: &Path, options: &LoadOptions) -> Result<Robot, RobotError> {
-    let io = |source| RobotError::Io {
+pub fn from_file(path: &Path, options: &LoadOptions) -> Result<Robot, LoadError> {
+    let io = |source| LoadError::Io {
         path: path.to_path_buf(),
         source,
     };
     let size = std::fs::metadata(path).map_err(io)?.len();
     if size > MAX_URDF_BYTES {
-        return Err(RobotError::TooLarge {
-            what: "the URDF file",
+        return Err(LoadError::TooLarge {
             bytes: size,
             limit: MAX_URDF_BYTES,
-            advice: "split the model or simplify its geometry",
         });
     }
     let text = std::fs::read_to_string(path).map_err(io)?;
@@ -135,18 +270,18 @@ pub fn from_str(
     base_dir: &Path,
     source: Option<&Path>,
     options: &LoadOptions,
-) -> Result<Robot, RobotError> {
+) -> Result<Robot, LoadError> {
     let shown = source.map_or_else(|| PathBuf::from("<string>"), Path::to_path_buf);
     if is_xacro(text) {
-        return Err(RobotError::Xacro { path: shown });
+        return Err(LoadError::Xacro { path: shown });
     }
     if xml_depth_exceeds(text, MAX_XML_DEPTH) {
-        return Err(RobotError::TooDeep {
+        return Err(LoadError::TooDeep {
             path: shown,
             limit: MAX_XML_DEPTH,
         });
     }
-    let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse {
+    let urdf = urdf_rs::read_from_string(text).map_err(|e| LoadError::Parse {
         path: shown.clone(),
         message: one_line(&e.to_string()),
     })?;
@@ -157,7 +292,7 @@ pub fn from_str(
     let mut links = Vec::with_capacity(urdf.links.len());
     for l in &urdf.links {
         if link_index.insert(l.name.clone(), links.len()).is_some() {
-            return Err(RobotError::DuplicateName {
+            return Err(LoadError::DuplicateName {
                 kind: "link",
                 name: l.name.clone(),
             });
@@ -175,7 +310,7 @@ pub fn from_str(
         });
     }
     if links.is_empty() {
-        return Err(RobotError::Parse {
+        return Err(LoadError::Parse {
             path: shown,
             message: "the model has no links".into(),
         });
@@ -192,7 +327,7 @@ pub fn from_str(
     let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
     for j in &urdf.joints {
         if joint_names.insert(j.name.clone(), joints.len()).is_some() {
-            return Err(RobotError::DuplicateName {
+            return Err(LoadError::DuplicateName {
                 kind: "joint",
                 name: j.name.clone(),
             });
@@ -201,7 +336,7 @@ pub fn from_str(
             link_index
                 .get(name)
                 .copied()
-                .ok_or_else(|| RobotError::UnknownLink {
+                .ok_or_else(|| LoadError::UnknownLink {
                     link: name.to_string(),
                     context: format!("{role} of joint `{}`", j.name),
                 })
@@ -209,7 +344,7 @@ pub fn from_str(
         let parent = find(&j.parent.link, "parent")?;
         let child = find(&j.child.link, "child")?;
         if let Some(first) = parent_joint[child] {
-            return Err(RobotError::TwoParents {
+            return Err(LoadError::TwoParents {
                 link: links[child].name.clone(),
                 first: urdf.joints[first].name.clone(),
                 second: j.name.clone(),
@@ -225,13 +360,13 @@ pub fn from_str(
         .collect();
     let root = match roots.as_slice() {
         [] => {
-            return Err(RobotError::Cycle {
+            return Err(LoadError::Cycle {
                 link: links[0].name.clone(),
             })
         }
         [r] => *r,
         _ => {
-            return Err(RobotError::MultipleRoots {
+            return Err(LoadError::MultipleRoots {
                 roots: roots.iter().map(|&l| links[l].name.clone()).collect(),
             })
         }
@@ -243,7 +378,7 @@ pub fn from_str(
             l = joints[j].parent;
             steps += 1;
             if steps > links.len() {
-                return Err(RobotError::Cycle {
+                return Err(LoadError::Cycle {
                     link: links[start].name.clone(),
                 });
             }
@@ -353,8 +488,8 @@ fn joint(
     parent: usize,
     child: usize,
     warnings: &mut Vec<LoadWarning>,
-) -> Result<Joint, RobotError> {
-    let bad = |field: &'static str, value: f64| RobotError::InvalidJoint {
+) -> Result<Joint, LoadError> {
+    let bad = |field: &'static str, value: f64| LoadError::InvalidJoint {
         joint: j.name.clone(),
         field,
         value,
@@ -405,7 +540,7 @@ fn joint(
     };
     let velocity = not_given("velocity", l.velocity);
     let effort = not_given("effort", l.effort);
-    let rates = |velocity: f64, effort: f64| -> Result<[f64; 4], RobotError> {
+    let rates = |velocity: f64, effort: f64| -> Result<[f64; 4], LoadError> {
         Ok([
             positive(velocity).ok_or_else(|| bad("velocity limit", l.velocity))?,
             positive(l.acceleration).ok_or_else(|| bad("acceleration limit", l.acceleration))?,
@@ -480,8 +615,8 @@ fn collision(
     c: &urdf_rs::Collision,
     base_dir: &Path,
     options: &LoadOptions,
-) -> Result<Result<Collision, String>, RobotError> {
-    let bad = |field: &'static str, value: f64| RobotError::InvalidGeometry {
+) -> Result<Result<Collision, String>, LoadError> {
+    let bad = |field: &'static str, value: f64| LoadError::InvalidGeometry {
         link: link.to_string(),
         field,
         value,
@@ -532,7 +667,7 @@ fn collision(
                     return Ok(Err(filename.clone()));
                 }
                 Err(tried) if options.check_meshes => {
-                    return Err(RobotError::MissingMesh {
+                    return Err(LoadError::MissingMesh {
                         link: link.to_string(),
                         filename: filename.clone(),
                         tried,

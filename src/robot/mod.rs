@@ -47,7 +47,7 @@ pub mod workspace;
 
 pub use chain::{Chain, ChainJoint, Kinematics};
 pub use ik::{IkOptions, IkSolution, IkStatus, Target};
-pub use load::{LoadOptions, LoadWarning, MissingMeshes};
+pub use load::{LoadError, LoadOptions, LoadWarning, MissingMeshes};
 pub use motion::{JointTrajectory, LimitKind, LimitReport, Orientation, Violation};
 pub use workspace::Workspace;
 
@@ -211,7 +211,7 @@ pub struct Robot {
 
 impl Robot {
     /// Reads and checks a URDF file, resolving mesh paths next to it.
-    pub fn from_file(path: impl AsRef<Path>) -> Result<Robot, RobotError> {
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Robot, LoadError> {
         load::from_file(path.as_ref(), &LoadOptions::default())
     }
 
@@ -219,7 +219,7 @@ impl Robot {
     pub fn from_file_with(
         path: impl AsRef<Path>,
         options: &LoadOptions,
-    ) -> Result<Robot, RobotError> {
+    ) -> Result<Robot, LoadError> {
         load::from_file(path.as_ref(), options)
     }
 
@@ -229,7 +229,7 @@ impl Robot {
         text: &str,
         base_dir: &Path,
         options: &LoadOptions,
-    ) -> Result<Robot, RobotError> {
+    ) -> Result<Robot, LoadError> {
         load::from_str(text, base_dir, None, options)
     }
 
