@@ -92,9 +92,8 @@ impl Voids {
         let margin = VOID_MARGIN * scale;
         let mut r = f64::INFINITY;
         if self.axis_radius > margin {
-            let off = c - self.axis_point;
-            let across = off - self.axis_direction * self.axis_direction.dot(&off);
-            r = r.min(across.norm() - self.axis_radius - margin);
+            let off = across(c - self.axis_point, &self.axis_direction);
+            r = r.min(off.norm() - self.axis_radius - margin);
         }
         if self.inner_radius > margin {
             r = r.min((c - self.shell_center).norm() - self.inner_radius - margin);
@@ -354,19 +353,18 @@ impl Workspace {
             restarts: 20,
             ..IkOptions::default()
         };
-        let void_points: Vec<(Vector3<f64>, Option<Vector3<f64>>)> =
-            targets.iter().map(|t| (t.point, t.direction)).collect();
         for _round in 0..options.certify_rounds {
             let mut failed = false;
             let mut reached = Certification::default();
-            let probes = probe_points(&center, radius, &void_points, normal.as_ref());
-            let shell = (0..options.certify_points).map(|_| {
-                let d = random_in_ball(&mut rng, normal.as_ref());
-                // Radially into the outer tenth, keeping the direction.
-                let n = d.norm().max(f64::MIN_POSITIVE);
-                center + d * (radius * (0.9 + 0.1 * n) / n)
-            });
-            let shell: Vec<_> = shell.collect();
+            let probes = probe_points(&center, radius, &targets, normal.as_ref());
+            let shell: Vec<_> = (0..options.certify_points)
+                .map(|_| {
+                    let d = random_in_ball(&mut rng, normal.as_ref());
+                    // Radially into the outer tenth, keeping the direction.
+                    let n = d.norm().max(f64::MIN_POSITIVE);
+                    center + d * (radius * (0.9 + 0.1 * n) / n)
+                })
+                .collect();
             let uniform: Vec<_> = (0..options.certify_points)
                 .map(|_| center + random_in_ball(&mut rng, normal.as_ref()) * radius)
                 .collect();
@@ -567,14 +565,13 @@ fn best_ball(
 }
 
 /// Points of the ball (or disc, in the plane of `normal`) where sub-cell
-/// voids lie: its point nearest each of `voids` (a line `(point,
-/// Some(direction))` or a point `(point, None)`) and 26 points on the
+/// voids lie: its point nearest each of `voids` and 26 points on the
 /// surface (directions of a cube's faces, edges and corners), each just
 /// inside.
 fn probe_points(
     center: &Vector3<f64>,
     radius: f64,
-    voids: &[(Vector3<f64>, Option<Vector3<f64>>)],
+    voids: &[VoidTarget],
     normal: Option<&Vector3<f64>>,
 ) -> Vec<Vector3<f64>> {
     let inside = 0.999 * radius;
@@ -583,10 +580,9 @@ fn probe_points(
         None => d,
     };
     let mut out = Vec::with_capacity(26 + voids.len());
-    for &(a, u) in voids {
-        // The void's point nearest the centre, then towards it.
-        let foot = u.map_or(a, |u| a + u * u.dot(&(center - a)));
-        let to_void = flat(foot - center);
+    for v in voids {
+        // Towards the void's point nearest the centre.
+        let to_void = flat(-v.residual(center));
         let d = to_void.norm();
         if d > 0.0 {
             out.push(center + to_void * (d.min(inside) / d));
@@ -643,11 +639,16 @@ impl VoidTarget {
     /// The tip's offset from the void's centre (across the line for a line).
     fn residual(&self, p: &Vector3<f64>) -> Vector3<f64> {
         let d = p - self.point;
-        match self.direction {
-            Some(u) => d - u * u.dot(&d),
+        match &self.direction {
+            Some(u) => across(d, u),
             None => d,
         }
     }
+}
+
+/// The part of `d` across the unit direction `u`.
+fn across(d: Vector3<f64>, u: &Vector3<f64>) -> Vector3<f64> {
+    d - u * u.dot(&d)
 }
 
 /// The first joint's axis and the shell's centre on it (the point nearest
@@ -757,12 +758,12 @@ fn least_distance(chain: &Chain, target: &VoidTarget, q0: &[f64], ranges: &[(f64
                 r = rt;
                 lambda = (lambda / 10.0).max(1e-12);
                 improved = gain > 1e-30 * (1.0 + r.norm_squared());
+                // `k` was last evaluated at this trial, now `q`: it holds
+                // the next Jacobian's frames.
                 break;
             }
             lambda *= 10.0;
         }
-        // Leave `k` at `q` for the next Jacobian.
-        r = eval(&q, &mut k);
         if !improved {
             break;
         }
