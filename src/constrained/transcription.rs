@@ -468,6 +468,20 @@ impl<const D: usize> Transcription<D> {
             ));
         }
         let t: f64 = durations.iter().sum();
+        // Fixed ends that break a constraint: infeasible at any time, before
+        // any rows are built.
+        if let Err(why) = self.ends_allowed() {
+            return Ok(FixedTime {
+                t_final: t,
+                status: ConicStatus::Infeasible,
+                solver_status: why.to_string(),
+                iterations: 0,
+                accelerations: Vec::new(),
+                durations: durations.to_vec(),
+                start: m.start,
+                start_velocity: m.start_velocity,
+            });
+        }
         let dt_of = |j: usize| durations[j];
         let knot_margin = |k: usize| {
             let d = dt_of(k - 1).max(dt_of(k));
@@ -596,20 +610,6 @@ impl<const D: usize> Transcription<D> {
                 r.extend((0..D).map(|i| (-v[i], vec![(zcol(k, i), 1.0)])));
             }
             rows.cone(SupportedConeT::ZeroConeT(r.len()), r);
-        }
-        let fixed_ends_allowed = self.ends_allowed();
-        let infeasible = |why: &str| FixedTime {
-            t_final: t,
-            status: ConicStatus::Infeasible,
-            solver_status: why.to_string(),
-            iterations: 0,
-            accelerations: Vec::new(),
-            durations: durations.to_vec(),
-            start: m.start,
-            start_velocity: m.start_velocity,
-        };
-        if let Err(why) = fixed_ends_allowed {
-            return Ok(infeasible(why));
         }
         let a = CscMatrix::new_from_triplets(rows.b.len(), rows.n, rows.i, rows.j, rows.v);
         // Effort dt sum ||r_j||^2 (upper triangle of P: the diagonal).
