@@ -523,6 +523,25 @@ fn check_reachable(
         short(goal.y),
         short(goal.z)
     );
+    // The goal pose the move ends in (none when the orientation is free);
+    // reaching it implies reaching the position, so the position alone is
+    // solved only to say which failed.
+    let end = match orientation {
+        Orientation::Free => None,
+        Orientation::Hold => Some(chain.fk(q0)?.rotation),
+        Orientation::Slerp(q) => Some(q),
+    };
+    let posed = match end {
+        Some(r) => {
+            let pose = Isometry3::from_parts(Translation3::from(*goal), r);
+            let s = ik::solve(chain, &Target::Pose(pose), Some(q0), &options)?;
+            if s.status == IkStatus::Converged {
+                return Ok(());
+            }
+            Some(s)
+        }
+        None => None,
+    };
     let position = ik::solve(chain, &Target::Position(*goal), Some(q0), &options)?;
     if position.status != IkStatus::Converged {
         // Scaled, so that a goal near f64's largest does not overflow.
@@ -534,25 +553,20 @@ fn check_reachable(
             short(distance)
         )));
     }
-    let end = match orientation {
-        Orientation::Free => return Ok(()),
-        Orientation::Hold => chain.fk(q0)?.rotation,
-        Orientation::Slerp(q) => q,
-    };
-    let pose = Isometry3::from_parts(Translation3::from(*goal), end);
-    let posed = ik::solve(chain, &Target::Pose(pose), Some(q0), &options)?;
-    if posed.status != IkStatus::Converged {
-        let which = match orientation {
-            Orientation::Hold => "the start orientation held",
-            _ => "the --orientation asked for",
-        };
-        return Err(CliError::Infeasible(format!(
-            "{g} is within reach, but not with {which} (nearest: {} m, {} rad away); try --free-orientation",
-            short(posed.position_error),
-            short(posed.orientation_error)
-        )));
+    match posed {
+        None => Ok(()),
+        Some(posed) => {
+            let which = match orientation {
+                Orientation::Hold => "the start orientation held",
+                _ => "the --orientation asked for",
+            };
+            Err(CliError::Infeasible(format!(
+                "{g} is within reach, but not with {which} (nearest: {} m, {} rad away); try --free-orientation",
+                short(posed.position_error),
+                short(posed.orientation_error)
+            )))
+        }
     }
-    Ok(())
 }
 
 /// The collision model of `chain`, with the pairs disabled by the SRDF
