@@ -43,6 +43,7 @@ pub mod planner;
 pub mod rng;
 pub mod robot;
 pub(crate) mod scale;
+pub mod servo;
 pub mod solver;
 pub mod tolerances;
 pub mod verify;

@@ -171,3 +171,48 @@ pub const TRANSCRIPTION_TIME: f64 = 1e-6;
 /// its end state, `||r|| <= rbar` and every other constraint met to this
 /// (relative; Clarabel's own tolerances are about 1e-8).
 pub const TRANSCRIPTION_CHECK: f64 = 1e-6;
+
+// ---- The servo side ([`crate::servo`]) ----
+
+/// Disk-pole LQR: a weight counts as symmetric when its entries and their
+/// transposes differ by at most this, relative to its largest entry.
+pub const WEIGHT_SYMMETRY: f64 = 1e-12;
+
+/// Disk-pole LQR: `Q`'s smallest eigenvalue may be this far below zero and
+/// `R`'s must be above this, relative to the weight's largest entry
+/// (eigenvalues carry a rounding of that order).
+pub const WEIGHT_DEFINITENESS: f64 = 1e-12;
+
+/// Disk-pole LQR: `(A, B)` counts as uncontrollable when `[A - lambda I, B]`
+/// has a singular value below this, relative to `max(||A||, ||B||)`, at a
+/// computed eigenvalue of `A` (about the square root of eps: an eigenvalue
+/// of a Jordan block is computed only to that accuracy).
+pub const UNCONTROLLABLE: f64 = 1e-8;
+
+/// The Riccati doubling iteration stops when its iterate changes by less
+/// than this, relative (it converges quadratically: the step after is at
+/// rounding level).
+pub const RICCATI_CHANGE: f64 = 1e-14;
+
+/// Radius of the disk (centred at 0) of the re-planning loop's terminal
+/// law: its Lyapunov function falls by this squared every sample.
+pub const TERMINAL_ALPHA: f64 = 0.25;
+
+/// The re-planning loop's plan ends on its committed sample when its
+/// minimum time is within this of the time left to it (relative).
+pub const ALIGN_TIME: f64 = 1e-12;
+
+/// Most steps of each phase (bracketing, then the Illinois method) when the
+/// re-planning loop fits a plan's bound to the time left (two or three
+/// solves are typical in all).
+pub const ALIGN_ITERATIONS: usize = 40;
+
+/// The re-planning loop's finishing law accepts a sequence of held
+/// controls whose peak norm is up to this much above `rbar` (relative;
+/// Clarabel's accuracy), and scales its first control down onto the bound.
+pub const FINISH_PEAK: f64 = 1e-7;
+
+/// The finishing law's last sample: one held control arrives when the
+/// state lies on the one-sample line to this (relative to the state's size
+/// in units of the sample).
+pub const FINISH_ONE_SAMPLE: f64 = 1e-9;

@@ -1,0 +1,1 @@
+//! Decentralized fixed modes.
