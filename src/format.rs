@@ -10,6 +10,7 @@
 
 pub mod plan;
 pub mod scene;
+pub mod servo;
 
 use crate::dynamic::AnySolution;
 use crate::solver::Case;

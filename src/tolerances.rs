@@ -202,6 +202,15 @@ pub const TERMINAL_ALPHA: f64 = 0.25;
 /// minimum time is within this of the time left to it (relative).
 pub const ALIGN_TIME: f64 = 1e-12;
 
+/// The re-planning loop keeps its committed sample while the plan at the
+/// full bound ends at most this fraction of a sample after it. On a
+/// switching curve the minimum time grows as the square root of a state's
+/// distance past the curve, so the rounding of the held controls (1e-16 a
+/// sample) moves it by 1e-8 and more: only the finishing law, on the held
+/// controls themselves, can tell whether the committed sample is still in
+/// reach.
+pub const ALIGN_SAMPLE: f64 = 1e-3;
+
 /// Most steps of each phase (bracketing, then the Illinois method) when the
 /// re-planning loop fits a plan's bound to the time left (two or three
 /// solves are typical in all).
@@ -216,3 +225,15 @@ pub const FINISH_PEAK: f64 = 1e-7;
 /// state lies on the one-sample line to this (relative to the state's size
 /// in units of the sample).
 pub const FINISH_ONE_SAMPLE: f64 = 1e-9;
+
+/// Fixed modes: a polynomial matrix loses rank at `s` when a singular value
+/// of its value there is below this fraction of the size of its entries'
+/// terms at `s` (about the square root of eps: a multiple root of `det A`
+/// is computed only to that accuracy).
+pub const FIXED_MODE_RANK: f64 = 1e-8;
+
+/// Fixed modes: a determinant's leading coefficients below this fraction of
+/// the size of the products that formed them (the entries' largest
+/// coefficient to the matrix's order) are rounding left by cancellation and
+/// dropped.
+pub const POLY_CANCELLATION: f64 = 1e-12;

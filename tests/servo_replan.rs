@@ -123,7 +123,7 @@ fn random_specs(count: usize, seed: u64) -> Vec<ReplanSpec> {
 /// sample instant (the held controls need a little slack that the last
 /// fraction of a sample does not give): there one sample later. 600 seeded
 /// runs over 1 to 3 dimensions and 100 Hz to 1 kHz: 596 on the first
-/// sample, 4 (each ending within 0.005 samples of an instant) on the next.
+/// sample, 4 (each ending within 0.006 samples of an instant) on the next.
 #[test]
 fn without_disturbance_arrives_within_one_sample_of_the_plan() {
     let (mut on_time, mut next) = (0, 0);
@@ -142,7 +142,7 @@ fn without_disturbance_arrives_within_one_sample_of_the_plan() {
                 "arrived at {t}, planned {}: {s:?}",
                 r.t_planned
             );
-            assert!(first - r.t_planned < 0.01 * h, "late with slack: {s:?}");
+            assert!(first - r.t_planned < 0.006 * h, "late with slack: {s:?}");
             next += 1;
         }
     }
@@ -362,4 +362,16 @@ fn the_terminal_law_takes_over_after_a_late_disturbance() {
         "{r:?}"
     );
     run_checked(&s);
+}
+
+#[test]
+fn a_plan_ending_exactly_on_a_sample_arrives_on_it() {
+    // T = 2 s exactly from rest at 1 m, rbar 1, 100 Hz: a plan on the
+    // switching curve for its whole second half, where rounding alone moves
+    // the continuous minimum time by its square root.
+    let r = run_checked(&spec(&[1.0], &[0.0], 1.0, 100.0));
+    assert_eq!(r.t_planned, 2.0);
+    assert!((r.t_arrival.unwrap() - 2.0).abs() < 1e-12, "{r:?}");
+    let r = run_checked(&spec(&[0.5, 0.0, 0.0], &[0.0; 3], 2.0, 1000.0));
+    assert!((r.t_arrival.unwrap() - 1.0).abs() < 1e-12, "{r:?}");
 }

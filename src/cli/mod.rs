@@ -5,6 +5,7 @@ mod bench;
 pub mod lines;
 mod plan;
 pub mod robot;
+mod servo;
 mod solve;
 mod trajectory;
 
@@ -186,6 +187,40 @@ pub enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+    /// Open-loop-feedback re-planning: simulate the double integrator at
+    /// rate_hz, re-solving the minimum-time problem from the measured state
+    /// at every sample, under a disturbance and a weaker actuator if the
+    /// specification says. Prints a JSON report; exit status 1 if it did
+    /// not arrive.
+    Replan {
+        /// The specification (JSON): {"w0":[..],"z0":[..],"rbar":r,"rate_hz":..,
+        /// "disturbance":null|{"kind":"pulse",..}|{"kind":"noise",..},
+        /// "actuator_gain":..,"tolerance":{"position":..,"velocity":..}}.
+        spec: PathBuf,
+    },
+    /// Disk-pole discrete LQR: JSON lines {"A":[[..]],"B":[[..]],"Q":[[..]],
+    /// "R":[[..]],"alpha":a,"beta":b} in, {"K":..,"P":..,"eigenvalues":..,
+    /// "riccati_residual":..} or an error record out. Exit status 1 if any
+    /// line is an error.
+    Lqr {
+        /// Input file (default: standard input).
+        file: Option<PathBuf>,
+        /// Worker threads (1 to 1024; default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Decentralized fixed modes of two-agent systems A(s) x = B1(s) u1 +
+    /// B2(s) u2 (Corollary 4.2): JSON lines {"A":[[[coefficients, highest
+    /// degree first],..],..],"B1":..,"B2":..} in, {"fixed_modes":[..],
+    /// "conditions":{..}} or an error record out. Exit status 1 if any line
+    /// is an error.
+    FixedModes {
+        /// Input file (default: standard input).
+        file: Option<PathBuf>,
+        /// Worker threads (1 to 1024; default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
 }
 
 /// Robot model subcommands.
@@ -353,6 +388,9 @@ pub enum CliError {
     /// The planner rejected the request.
     #[error("{0}")]
     Planner(#[from] crate::planner::PlannerError),
+    /// A re-planning specification was rejected.
+    #[error("{0}")]
+    Replan(#[from] crate::servo::replan::ReplanError),
     /// The input is valid but the move cannot be made (an unreachable goal,
     /// no bound within the limits): exit status 1, not 2.
     #[error("the move cannot be made: {0}")]
@@ -419,6 +457,13 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::Verify { file, threads } => solve::run_verify(file.as_deref(), threads),
         Command::Trajectory { w0, z0, rbar, rate } => trajectory::run(&w0, &z0, rbar, rate),
         Command::Bench { n, seed } => bench::run(n, seed),
+        Command::Replan { spec } => servo::run_replan(&spec),
+        Command::Lqr { file, threads } => {
+            servo::run_lines(file.as_deref(), threads, servo::lqr_line)
+        }
+        Command::FixedModes { file, threads } => {
+            servo::run_lines(file.as_deref(), threads, servo::fixed_modes_line)
+        }
         Command::Robot {
             command:
                 RobotCommand::Info {

@@ -716,9 +716,9 @@ fn run<const N: usize>(
         .t_final();
     let max_time = spec.max_time.unwrap_or(10.0 * t_planned + 100.0 * h);
     let max_samples = (max_time / h).ceil().min(1e9) as usize;
-    // The arrival sample committed to.
-    let commit =
-        |k: usize, t: f64| k + ((t / h) * (1.0 - 4.0 * f64::EPSILON)).ceil().max(1.0) as usize;
+    // The arrival sample committed to: the first at or after T, counting a
+    // plan a rounding's width past a sample as ending on it.
+    let commit = |k: usize, t: f64| k + (t / h - tolerances::ALIGN_SAMPLE).ceil().max(1.0) as usize;
     let mut arrive_at = commit(0, t_planned);
     // The bound of the last plan (the next sample's first guess).
     let mut bound = rbar;
@@ -802,7 +802,7 @@ fn run<const N: usize>(
             let sol = plan_for(&w, &z, rbar, bound, left, &mut times, &mut fallbacks)
                 .map_err(|source| ReplanError::Resolve { t, source })?;
             bound = sol.rbar();
-            if sol.t_final() > left * (1.0 + tolerances::ALIGN_TIME) {
+            if sol.t_final() > left + tolerances::ALIGN_SAMPLE * h {
                 // The committed sample is out of reach at rbar: the next one
                 // that is not.
                 arrive_at = commit(k, sol.t_final());
