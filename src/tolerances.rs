@@ -233,7 +233,6 @@ pub const FINISH_ONE_SAMPLE: f64 = 1e-9;
 pub const FIXED_MODE_RANK: f64 = 1e-8;
 
 /// Fixed modes: a determinant's leading coefficients below this fraction of
-/// the size of the products that formed them (the entries' largest
-/// coefficient to the matrix's order) are rounding left by cancellation and
-/// dropped.
+/// the sum of the absolute terms that formed them are rounding left by
+/// cancellation, and dropped.
 pub const POLY_CANCELLATION: f64 = 1e-12;

@@ -325,3 +325,31 @@ fn bad_systems_are_rejected() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn a_ten_state_system_keeps_every_mode() {
+    // A(s) = diag(s + 2i), i = 0..9: det A has degree 10 and roots 0, -2,
+    // .., -18, with no cancellation to drop its leading coefficient.
+    let a: Rows = (0..10)
+        .map(|i| {
+            (0..10)
+                .map(|j| {
+                    if i == j {
+                        vec![1.0, 2.0 * i as f64]
+                    } else {
+                        vec![0.0]
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let b: Rows = vec![vec![vec![1.0]; 10]; 5];
+    let r = system(&a, &b, &b).unwrap().fixed_modes().unwrap();
+    let mut roots: Vec<f64> = r.open_loop.iter().map(|z| z.re).collect();
+    roots.sort_by(f64::total_cmp);
+    assert_eq!(roots.len(), 10);
+    for (k, root) in roots.iter().rev().enumerate() {
+        assert!((root + 2.0 * k as f64).abs() < 1e-8, "{roots:?}");
+    }
+    assert!(r.modes.is_empty());
+}

@@ -203,6 +203,14 @@ fn bad_designs_are_rejected() {
         Err("invalid_shape")
     );
     assert_eq!(kind(&|d| d.a = DMatrix::zeros(0, 0)), Err("invalid_shape"));
+    assert_eq!(
+        kind(&|d| {
+            d.a = DMatrix::identity(65, 65);
+            d.q = DMatrix::identity(65, 65);
+            d.b = DMatrix::identity(65, 1);
+        }),
+        Err("too_large")
+    );
     // Uncontrollable: the input reaches neither state of a diagonal system's
     // second mode.
     let uncontrollable = |d: &mut DiskLqr| {

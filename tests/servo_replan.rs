@@ -330,6 +330,14 @@ fn bad_specifications_are_rejected() {
         ),
     ];
     assert!(replan(&good).unwrap().arrived);
+    // A move of 63,000 s at 1 kHz: more samples than a run may take.
+    let long = spec(&[1.0], &[0.0], 1e-9, 1000.0);
+    assert!(matches!(replan(&long), Err(ReplanError::TooLong { .. })));
+    let capped = ReplanSpec {
+        max_time: Some(1.0),
+        ..long
+    };
+    assert!(!replan(&capped).unwrap().arrived);
     for (field, change) in cases {
         let mut s = good.clone();
         change(&mut s);

@@ -151,22 +151,9 @@ impl Poly {
         }
     }
 
-    /// The largest coefficient's magnitude.
-    fn size(&self) -> f64 {
-        self.0.iter().fold(0.0, |m, c| m.max(c.abs()))
-    }
-
-    /// Drops leading coefficients below `POLY_CANCELLATION` of `scale`
-    /// (rounding left by cancelling products), then exact zeros.
-    fn cleaned(mut self, scale: f64) -> Poly {
-        while self
-            .0
-            .last()
-            .is_some_and(|c| c.abs() <= tolerances::POLY_CANCELLATION * scale)
-        {
-            self.0.pop();
-        }
-        self
+    /// The polynomial of the coefficients' absolute values.
+    fn abs(&self) -> Poly {
+        Poly(self.0.iter().map(|c| c.abs()).collect())
     }
 
     /// The roots (companion matrix eigenvalues).
@@ -293,11 +280,6 @@ impl PolyMatrix {
         DMatrix::from_fn(self.rows, self.cols, |i, j| self.at(i, j).eval(s))
     }
 
-    /// Largest coefficient of any entry.
-    fn size(&self) -> f64 {
-        self.entries.iter().fold(0.0, |m, p| m.max(p.size()))
-    }
-
     /// The determinant of a square matrix (`None` if it is not square).
     pub fn det(&self) -> Option<Poly> {
         (self.rows == self.cols).then(|| self.minor(&(0..self.cols).collect::<Vec<_>>()))
@@ -305,25 +287,29 @@ impl PolyMatrix {
 
     /// Determinant of the square submatrix on `cols` (all rows), by
     /// expansion along the rows with the minors of each column subset
-    /// computed once. Leading coefficients that are rounding left by
-    /// cancellation are dropped.
+    /// computed once. Alongside, the same expansion in absolute values
+    /// bounds each coefficient's terms: leading coefficients below
+    /// [`tolerances::POLY_CANCELLATION`] of their terms are rounding left by
+    /// cancellation, and dropped.
     fn minor(&self, cols: &[usize]) -> Poly {
         let n = cols.len();
-        // det of rows k.. on the column subset `mask` (bits index `cols`).
+        type Memo = std::collections::HashMap<usize, (Poly, Poly)>;
+        // det of rows k.. on the column subset `mask` (bits index `cols`),
+        // and the expansion's absolute terms.
         fn rec(
             m: &PolyMatrix,
             cols: &[usize],
             k: usize,
             mask: usize,
-            memo: &mut std::collections::HashMap<usize, Poly>,
-        ) -> Poly {
+            memo: &mut Memo,
+        ) -> (Poly, Poly) {
             if k == cols.len() {
-                return Poly(vec![1.0]);
+                return (Poly(vec![1.0]), Poly(vec![1.0]));
             }
             if let Some(p) = memo.get(&mask) {
                 return p.clone();
             }
-            let mut out = Poly::zero();
+            let (mut out, mut size) = (Poly::zero(), Poly::zero());
             let mut sign = 1.0;
             for (bit, &c) in cols.iter().enumerate() {
                 if mask & (1 << bit) == 0 {
@@ -331,20 +317,27 @@ impl PolyMatrix {
                 }
                 let e = m.at(k, c);
                 if !e.is_zero() {
-                    let sub = rec(m, cols, k + 1, mask & !(1 << bit), memo);
+                    let (sub, sub_size) = rec(m, cols, k + 1, mask & !(1 << bit), memo);
                     out.add_scaled(&e.mul(&sub), sign);
+                    size.add_scaled(&e.abs().mul(&sub_size), 1.0);
                 }
                 sign = -sign;
             }
-            let out = out.trimmed();
-            memo.insert(mask, out.clone());
-            out
+            let result = (out, size);
+            memo.insert(mask, result.clone());
+            result
         }
-        let mut memo = std::collections::HashMap::new();
-        let det = rec(self, cols, 0, (1 << n) - 1, &mut memo);
-        // The size of the products that cancelled: entries' size to the n.
-        let scale = self.size().max(1.0).powi(n as i32);
-        det.cleaned(scale)
+        let mut memo = Memo::new();
+        let (mut det, size) = rec(self, cols, 0, (1 << n) - 1, &mut memo);
+        while let Some(&c) = det.0.last() {
+            let terms = size.0.get(det.0.len() - 1).copied().unwrap_or(0.0);
+            if c == 0.0 || c.abs() <= tolerances::POLY_CANCELLATION * terms {
+                det.0.pop();
+            } else {
+                break;
+            }
+        }
+        det
     }
 
     /// Numerical rank of the complex matrix at `s`: its singular values
@@ -377,35 +370,37 @@ impl PolyMatrix {
     /// or at every `s` (an empty list with `everywhere`).
     fn rank_loss(&self) -> Result<RankLoss, FixedModeError> {
         let r = self.rows;
-        if self.cols < r {
+        // Generic rank, at a point no structured example sits on.
+        if self.cols < r || !self.full_row_rank_at(Complex::new(0.618_034, 0.577_215)) {
             return Ok(RankLoss::Everywhere);
         }
-        // The nonzero maximal minor of least degree.
-        let mut best: Option<Poly> = None;
+        // The first nonzero maximal minor in column order (the leading
+        // square block's determinant when it is nonzero): the rank drops
+        // only at its roots.
         let mut cols: Vec<usize> = (0..r).collect();
-        loop {
+        let mut tried = 0;
+        let minor = loop {
             let m = self.minor(&cols);
-            if !m.is_zero() && best.as_ref().is_none_or(|b| m.degree() < b.degree()) {
-                best = Some(m);
-                if best.as_ref().is_some_and(|b| b.degree() == 0) {
-                    break;
-                }
+            if !m.is_zero() {
+                break m;
             }
-            // Next combination of r columns out of cols.len().
+            tried += 1;
+            // Next combination of r columns.
             let mut i = r;
             while i > 0 && cols[i - 1] == self.cols - r + i - 1 {
                 i -= 1;
             }
-            if i == 0 {
-                break;
+            if i == 0 || tried >= MAX_MINORS {
+                return Err(FixedModeError::TooLarge {
+                    what: "the maximal minors searched for a nonzero one",
+                    got: tried,
+                    limit: MAX_MINORS,
+                });
             }
             cols[i - 1] += 1;
             for k in i..r {
                 cols[k] = cols[k - 1] + 1;
             }
-        }
-        let Some(minor) = best else {
-            return Ok(RankLoss::Everywhere);
         };
         let points: Vec<_> = minor
             .roots()?
@@ -419,6 +414,11 @@ impl PolyMatrix {
         })
     }
 }
+
+/// Most maximal minors [`PolyMatrix::rank_loss`] evaluates before giving up
+/// (the matrix has full rank at a generic point, so some minor is nonzero;
+/// structured zeros can hide it behind many).
+const MAX_MINORS: usize = 4096;
 
 /// Where a polynomial matrix loses full row rank.
 #[derive(Debug, Clone, PartialEq)]

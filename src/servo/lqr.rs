@@ -35,6 +35,16 @@ pub enum LqrError {
         /// The shape it must have.
         expected: String,
     },
+    /// The system is larger than the design handles.
+    #[error("{what} is {got}; at most {limit} are supported")]
+    TooLarge {
+        /// What is too large.
+        what: &'static str,
+        /// Its size.
+        got: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// An entry is NaN or infinite.
     #[error("{matrix}[{row}][{col}] = {value} is not finite")]
     NonFinite {
@@ -128,6 +138,7 @@ impl LqrError {
     pub fn kind(&self) -> &'static str {
         match self {
             LqrError::Shape { .. } => "invalid_shape",
+            LqrError::TooLarge { .. } => "too_large",
             LqrError::NonFinite { .. } => "non_finite",
             LqrError::InvalidDisk { .. } => "invalid_disk",
             LqrError::NotSymmetric { .. } => "not_symmetric",
@@ -179,6 +190,10 @@ pub struct Design {
     /// Doubling steps taken.
     pub iterations: usize,
 }
+
+/// Most states and most inputs of a design (the controllability test
+/// decomposes an `n x (n + m)` matrix at each of `n` eigenvalues).
+pub const MAX_DIMENSION: usize = 64;
 
 /// Most doubling steps (the iteration converges quadratically: a few tens
 /// at most on well-posed data).
@@ -379,6 +394,15 @@ impl DiskLqr {
     pub fn validate(&self) -> Result<(), LqrError> {
         let n = self.a.nrows();
         let m = self.b.ncols();
+        for (what, got) in [("the number of states", n), ("the number of inputs", m)] {
+            if got > MAX_DIMENSION {
+                return Err(LqrError::TooLarge {
+                    what,
+                    got,
+                    limit: MAX_DIMENSION,
+                });
+            }
+        }
         check_shape("A", &self.a, n, n)?;
         check_shape("B", &self.b, n, m)?;
         check_shape("Q", &self.q, n, n)?;

@@ -57,6 +57,17 @@ pub enum ReplanError {
         /// The length it must have (1 to 3, or the state's).
         expected: String,
     },
+    /// The run would take more than [`MAX_SAMPLES`] samples (`max_time`
+    /// times the rate; `max_time` defaults to ten times the planned `T`).
+    #[error("the run would simulate {samples:e} samples (T = {t_planned} s, up to {max_time} s at this rate); at most {max} are allowed: lower rate_hz or set max_time", max = MAX_SAMPLES)]
+    TooLong {
+        /// Samples the run would take.
+        samples: f64,
+        /// The planned minimum time (s).
+        t_planned: f64,
+        /// How long the run may last (s).
+        max_time: f64,
+    },
     /// The minimum-time problem from the initial state cannot be solved.
     #[error("the plan from the initial state: {0}")]
     Plan(SolveError),
@@ -139,6 +150,9 @@ pub struct ReplanSpec {
     /// one hundred samples.
     pub max_time: Option<f64>,
 }
+
+/// Most samples a run simulates (ten million: 10^4 s at 1 kHz).
+pub const MAX_SAMPLES: usize = 10_000_000;
 
 /// Median and 99th percentile of the re-solve times.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -715,7 +729,15 @@ fn run<const N: usize>(
         .map_err(ReplanError::Plan)?
         .t_final();
     let max_time = spec.max_time.unwrap_or(10.0 * t_planned + 100.0 * h);
-    let max_samples = (max_time / h).ceil().min(1e9) as usize;
+    let samples = (max_time / h).ceil();
+    if !(samples <= MAX_SAMPLES as f64) {
+        return Err(ReplanError::TooLong {
+            samples,
+            t_planned,
+            max_time,
+        });
+    }
+    let max_samples = samples as usize;
     // The arrival sample committed to: the first at or after T, counting a
     // plan a rounding's width past a sample as ending on it.
     let commit = |k: usize, t: f64| k + (t / h - tolerances::ALIGN_SAMPLE).ceil().max(1.0) as usize;
