@@ -1,31 +1,10 @@
 //! The servo side's commands: `tangent replan`, `tangent lqr`,
 //! `tangent fixed-modes` (records, error records, exit codes).
 
-use serde_json::Value;
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod cli_common;
+use cli_common::tangent;
 
-fn tangent(args: &[&str], input: &str) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_tangent"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().unwrap(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+use serde_json::Value;
 
 fn lines(out: &str) -> Vec<Value> {
     out.lines()

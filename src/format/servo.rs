@@ -33,38 +33,17 @@ struct SpecFile {
     rbar: f64,
     rate_hz: f64,
     #[serde(default)]
-    disturbance: Option<DisturbanceFile>,
+    disturbance: Option<Disturbance>,
     #[serde(default = "one")]
     actuator_gain: f64,
     #[serde(default)]
-    tolerance: Option<ToleranceFile>,
+    tolerance: Option<Tolerance>,
     #[serde(default)]
     max_time: Option<f64>,
 }
 
 fn one() -> f64 {
     1.0
-}
-
-#[derive(Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-enum DisturbanceFile {
-    Pulse {
-        t: f64,
-        duration: f64,
-        acceleration: Vec<f64>,
-    },
-    Noise {
-        sigma: f64,
-        seed: u64,
-    },
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ToleranceFile {
-    position: f64,
-    velocity: f64,
 }
 
 /// Reads a `tangent replan` specification (its ranges are checked by
@@ -85,23 +64,9 @@ pub fn read_replan(path: &Path) -> Result<ReplanSpec, FileError> {
         z0: f.z0,
         rbar: f.rbar,
         rate_hz: f.rate_hz,
-        disturbance: f.disturbance.map(|d| match d {
-            DisturbanceFile::Pulse {
-                t,
-                duration,
-                acceleration,
-            } => Disturbance::Pulse {
-                t,
-                duration,
-                acceleration,
-            },
-            DisturbanceFile::Noise { sigma, seed } => Disturbance::Noise { sigma, seed },
-        }),
+        disturbance: f.disturbance,
         actuator_gain: f.actuator_gain,
-        tolerance: f.tolerance.map_or_else(Tolerance::default, |t| Tolerance {
-            position: t.position,
-            velocity: t.velocity,
-        }),
+        tolerance: f.tolerance.unwrap_or_default(),
         max_time: f.max_time,
     })
 }

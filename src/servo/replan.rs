@@ -85,8 +85,10 @@ pub enum ReplanError {
     },
 }
 
-/// A disturbance acting on the plant's acceleration.
-#[derive(Debug, Clone, PartialEq)]
+/// A disturbance acting on the plant's acceleration (in specification
+/// files: `{"kind": "pulse", ..}` or `{"kind": "noise", ..}`).
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 #[non_exhaustive]
 pub enum Disturbance {
     /// A constant acceleration from `t` for `duration` seconds.
@@ -110,7 +112,8 @@ pub enum Disturbance {
 }
 
 /// Arrival tolerances: arrived once `|w| <= position` and `|z| <= velocity`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Tolerance {
     /// Distance from the goal (m).
     pub position: f64,
