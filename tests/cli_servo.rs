@@ -257,3 +257,64 @@ fn fixed_mode_lines_reproduce_example_20_and_find_a_planted_mode() {
         .collect();
     assert_eq!(kinds, ["singular", "invalid_shape", "invalid_field"]);
 }
+
+/// Hostile numbers (1e300, 1e-300, zeros) in well-formed records: every
+/// line is answered by a result or an error record, nothing panics.
+#[test]
+fn extreme_values_give_records_never_a_panic() {
+    let mut g = tangent::rng::SplitMix64::new(77);
+    let mut pick = |g: &mut tangent::rng::SplitMix64| {
+        let v = [1e300, -1e300, 1e-300, 0.0, 7.0, -2.5, 1e150, 3.0];
+        v[(g.next_u64() % v.len() as u64) as usize]
+    };
+    let (mut lqr, mut modes) = (String::new(), String::new());
+    for _ in 0..300 {
+        let n = 1 + (g.next_u64() % 4) as usize;
+        let mat = |g: &mut tangent::rng::SplitMix64,
+                   r: usize,
+                   c: usize,
+                   pick: &mut dyn FnMut(&mut tangent::rng::SplitMix64) -> f64| {
+            (0..r)
+                .map(|_| (0..c).map(|_| pick(g)).collect::<Vec<f64>>())
+                .collect::<Vec<_>>()
+        };
+        let a = mat(&mut g, n, n, &mut pick);
+        let b = mat(&mut g, n, 1, &mut pick);
+        let q = mat(&mut g, n, n, &mut pick);
+        lqr += &format!(
+            "{}\n",
+            serde_json::json!({"A": a, "B": b, "Q": q, "R": [[pick(&mut g)]], "alpha": 0.5, "beta": 0.1})
+        );
+        let poly = |g: &mut tangent::rng::SplitMix64,
+                    pick: &mut dyn FnMut(&mut tangent::rng::SplitMix64) -> f64| {
+            let d = (g.next_u64() % 4) as usize;
+            (0..=d).map(|_| pick(g)).collect::<Vec<f64>>()
+        };
+        let pm = |g: &mut tangent::rng::SplitMix64,
+                  r: usize,
+                  c: usize,
+                  pick: &mut dyn FnMut(&mut tangent::rng::SplitMix64) -> f64| {
+            (0..r)
+                .map(|_| (0..c).map(|_| poly(g, pick)).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
+        };
+        let n1 = 1 + (g.next_u64() % 2) as usize;
+        let pa = pm(&mut g, n1 + 1, n1 + 1, &mut pick);
+        let p1 = pm(&mut g, n1, 1, &mut pick);
+        let p2 = pm(&mut g, 1, 1, &mut pick);
+        modes += &format!("{}\n", serde_json::json!({"A": pa, "B1": p1, "B2": p2}));
+    }
+    for (command, input) in [("lqr", &lqr), ("fixed-modes", &modes)] {
+        let (code, out, err) = tangent(&[command], input);
+        assert!(code == 0 || code == 1, "{command}: exit {code}: {err}");
+        assert!(!err.contains("panicked"), "{command}: {err}");
+        let records = lines(&out);
+        assert_eq!(records.len(), 300, "{command}");
+        for (i, r) in records.iter().enumerate() {
+            assert_eq!(r["line"], i + 1);
+            assert!(
+                r.get("error").is_some() || r.get("K").is_some() || r.get("fixed_modes").is_some()
+            );
+        }
+    }
+}

@@ -170,7 +170,61 @@ impl Poly {
         for i in 0..d {
             c[(i, d - 1)] = -self.0[i] / lead;
         }
-        super::lqr::eigenvalues(&c).ok_or(FixedModeError::Roots { degree: d })
+        // Francis QR on the companion matrix can stall on roots of equal
+        // modulus (s^4 + 0.1 s^2 + 0.916); the transposed companion, then
+        // the Aberth-Ehrlich iteration on the polynomial itself, take over.
+        super::lqr::eigenvalues(&c)
+            .or_else(|| super::lqr::eigenvalues(&c.transpose()))
+            .or_else(|| self.aberth())
+            .ok_or(FixedModeError::Roots { degree: d })
+    }
+
+    /// The roots by the Aberth-Ehrlich iteration (simultaneous Newton with
+    /// the other roots' repulsion), from points on a circle of the roots'
+    /// Cauchy bound; `None` unless every root's Newton step has become
+    /// negligible.
+    fn aberth(&self) -> Option<Vec<Complex<f64>>> {
+        let d = self.degree();
+        let lead = self.0[d];
+        let bound = 1.0
+            + self.0[..d]
+                .iter()
+                .fold(0.0f64, |m, c| m.max((c / lead).abs()));
+        if !bound.is_finite() {
+            return None;
+        }
+        let deriv = Poly(
+            self.0
+                .iter()
+                .enumerate()
+                .skip(1)
+                .map(|(k, c)| k as f64 * c)
+                .collect(),
+        );
+        let mut z: Vec<Complex<f64>> = (0..d)
+            .map(|k| {
+                Complex::from_polar(bound, (k as f64 + 0.25) * std::f64::consts::TAU / d as f64)
+            })
+            .collect();
+        for _ in 0..500 {
+            let mut largest = 0.0f64;
+            for k in 0..d {
+                let ratio = self.eval(z[k]) / deriv.eval(z[k]);
+                let repulsion: Complex<f64> = (0..d)
+                    .filter(|&j| j != k)
+                    .map(|j| Complex::new(1.0, 0.0) / (z[k] - z[j]))
+                    .sum();
+                let step = ratio / (Complex::new(1.0, 0.0) - ratio * repulsion);
+                if step.re.is_finite() && step.im.is_finite() {
+                    z[k] -= step;
+                    largest = largest.max(step.norm() / (1.0 + z[k].norm()));
+                }
+            }
+            if largest < 4.0 * f64::EPSILON {
+                return Some(z);
+            }
+        }
+        None
     }
 }
 
@@ -346,17 +400,15 @@ impl PolyMatrix {
     /// the value's own largest singular value a matrix that vanishes at `s`
     /// would look full rank).
     fn rank_at(&self, s: Complex<f64>) -> usize {
-        let Some(svd) = self.eval(s).try_svd(false, false, f64::EPSILON, 10_000) else {
-            return 0;
-        };
         let r = s.norm();
         let size = self.entries.iter().fold(0.0f64, |m, p| {
             m.max(p.0.iter().rev().fold(0.0, |acc, c| acc * r + c.abs()))
         });
-        svd.singular_values
-            .iter()
-            .filter(|&&x| size > 0.0 && x > tolerances::FIXED_MODE_RANK * size)
-            .count()
+        super::lqr::relative_singular_values(&self.eval(s), size).map_or(0, |sv| {
+            sv.iter()
+                .filter(|&&x| x > tolerances::FIXED_MODE_RANK)
+                .count()
+        })
     }
 
     /// Full row rank at `s`.
@@ -604,4 +656,41 @@ impl TwoAgents {
 /// rounding by about the square root of eps).
 fn same_root(a: Complex<f64>, b: Complex<f64>) -> bool {
     (a - b).norm() <= 1e-6 * (1.0 + a.norm())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn residual(p: &Poly, roots: &[Complex<f64>]) -> f64 {
+        roots.iter().map(|z| p.eval(*z).norm()).fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn roots_of_equal_modulus_are_found() {
+        // Francis QR stalls on this companion matrix; the fallbacks find all four.
+        let p = Poly::from_highest_first(&[2.5, 0.0, 0.25, 0.0, 2.29259409312046]);
+        let r = p.roots().unwrap();
+        assert_eq!(r.len(), 4);
+        assert!(residual(&p, &r) < 1e-12, "{r:?}");
+    }
+
+    #[test]
+    fn aberth_agrees_with_known_roots() {
+        // (s - 1)(s + 2)(s - 3i)(s + 3i) = s^4 + s^3 + 7 s^2 + 9 s - 18.
+        let p = Poly::from_highest_first(&[1.0, 1.0, 7.0, 9.0, -18.0]);
+        let r = p.aberth().unwrap();
+        let want = [
+            Complex::new(-2.0, 0.0),
+            Complex::new(0.0, -3.0),
+            Complex::new(0.0, 3.0),
+            Complex::new(1.0, 0.0),
+        ];
+        assert_eq!(r.len(), 4);
+        for b in &want {
+            assert!(r.iter().any(|a| (a - b).norm() < 1e-12), "{b} not in {r:?}");
+        }
+        let q = Poly::from_highest_first(&[2.5, 0.0, 0.25, 0.0, 2.29259409312046]);
+        assert!(residual(&q, &q.aberth().unwrap()) < 1e-12);
+    }
 }

@@ -251,8 +251,11 @@ fn check_weight(matrix: &'static str, m: &DMatrix<f64>, strict: bool) -> Result<
             }
         }
     }
-    let sym = (m + m.transpose()) * 0.5;
-    let eigenvalue = sym.symmetric_eigenvalues().min();
+    // Scaled to entries of at most 1, so that the decomposition cannot
+    // overflow; a zero weight has eigenvalue 0.
+    let unit = if scale > 0.0 { scale } else { 1.0 };
+    let sym = (m + m.transpose()) * (0.5 / unit);
+    let eigenvalue = sym.symmetric_eigenvalues().min() * unit;
     let floor = tolerances::WEIGHT_DEFINITENESS * scale;
     let ok = if strict {
         eigenvalue > floor
@@ -276,9 +279,52 @@ fn check_weight(matrix: &'static str, m: &DMatrix<f64>, strict: bool) -> Result<
 
 /// Eigenvalues of a square matrix (Schur form, with an iteration cap: the
 /// unlimited form can loop on some inputs).
+/// Computed on the matrix scaled to entries of at most 1, so that the
+/// decomposition cannot overflow; `None` for non-finite entries or
+/// eigenvalues that overflow when scaled back.
 pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
-    let schur = Schur::try_new(m.clone(), f64::EPSILON, 10_000)?;
-    Some(schur.complex_eigenvalues().iter().copied().collect())
+    if !m.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let scale = m.amax();
+    if scale == 0.0 {
+        return Some(vec![Complex::new(0.0, 0.0); m.nrows()]);
+    }
+    let schur = Schur::try_new(m / scale, f64::EPSILON, 10_000)?;
+    let eig: Vec<Complex<f64>> = schur
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| z * scale)
+        .collect();
+    eig.iter()
+        .all(|z| z.re.is_finite() && z.im.is_finite())
+        .then_some(eig)
+}
+
+/// Singular values of a complex matrix, computed on it scaled to entries of
+/// at most 1 (the SVD of nalgebra panics on a NaN it makes by overflow) and
+/// relative to `scale`; `None` for non-finite entries or no convergence.
+pub(crate) fn relative_singular_values(m: &DMatrix<Complex<f64>>, scale: f64) -> Option<Vec<f64>> {
+    let finite = m.iter().all(|z| z.re.is_finite() && z.im.is_finite());
+    if !(scale > 0.0 && scale.is_finite() && finite) {
+        return None;
+    }
+    let top = m
+        .iter()
+        .fold(0.0f64, |a, z| a.max(z.re.abs()).max(z.im.abs()));
+    if top == 0.0 {
+        return Some(vec![0.0; m.nrows().min(m.ncols())]);
+    }
+    // Complex division by a complex top would square it: divide the parts.
+    let svd = m
+        .map(|z| z.unscale(top))
+        .try_svd(false, false, f64::EPSILON, 10_000)?;
+    Some(
+        svd.singular_values
+            .iter()
+            .map(|s| s * (top / scale))
+            .collect(),
+    )
 }
 
 /// The PBH test: at every eigenvalue `lambda` of `A`, `[A - lambda I, B]`
@@ -302,11 +348,8 @@ fn check_controllable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<(), LqrError
                 m[(r, n + c)] = Complex::new(b[(r, c)], 0.0);
             }
         }
-        let sv = m
-            .try_svd(false, false, f64::EPSILON, 10_000)
-            .map(|s| s.singular_values.min())
-            .unwrap_or(0.0);
-        let sigma = sv / scale;
+        let sigma = relative_singular_values(&m, scale)
+            .map_or(0.0, |v| v.into_iter().fold(f64::INFINITY, f64::min));
         if !(sigma > tolerances::UNCONTROLLABLE) {
             return Err(LqrError::Uncontrollable {
                 re: lambda.re,
@@ -466,8 +509,7 @@ impl DiskLqr {
             .iter()
             .find(|z| !((*z - self.beta).norm() < self.alpha))
         {
-            let q_definite = (&self.q + self.q.transpose()).symmetric_eigenvalues().min()
-                > tolerances::WEIGHT_DEFINITENESS * self.q.amax();
+            let q_definite = check_weight("Q", &self.q, true).is_ok();
             return Err(if q_definite {
                 LqrError::IllConditioned {
                     re: z.re,
