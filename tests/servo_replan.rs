@@ -338,6 +338,20 @@ fn bad_specifications_are_rejected() {
         ..long
     };
     assert!(!replan(&capped).unwrap().arrived);
+    // Disturbances of 1e300: a report with finite numbers (norms of states
+    // near the top of f64 do not overflow), or an error once the state
+    // itself overflows; never non-finite numbers in a report.
+    let mut huge = good.clone();
+    for sigma in [1e300, 1e150] {
+        huge.disturbance = Some(Disturbance::Noise { sigma, seed: 1 });
+        match replan(&huge) {
+            Ok(r) => {
+                assert!(!r.arrived);
+                assert!(r.final_error.position.is_finite() && r.final_error.velocity.is_finite());
+            }
+            Err(e) => assert!(matches!(e, ReplanError::Diverged { .. }), "{e}"),
+        }
+    }
     for (field, change) in cases {
         let mut s = good.clone();
         change(&mut s);

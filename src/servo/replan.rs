@@ -68,6 +68,13 @@ pub enum ReplanError {
         /// How long the run may last (s).
         max_time: f64,
     },
+    /// The plant's state left the range of f64 (a disturbance of the order
+    /// of 1e300).
+    #[error("the plant's state overflowed at t = {t} s (the disturbance is too large for f64)")]
+    Diverged {
+        /// Time of the sample whose state overflowed.
+        t: f64,
+    },
     /// The minimum-time problem from the initial state cannot be solved.
     #[error("the plan from the initial state: {0}")]
     Plan(SolveError),
@@ -541,6 +548,17 @@ fn onto_bound<const N: usize>(u: SVector<f64, N>) -> SVector<f64, N> {
     }
 }
 
+/// The Euclidean norm without overflow (nalgebra's squares the entries):
+/// the largest entry times the norm of the vector divided by it.
+fn norm<const N: usize>(v: &SVector<f64, N>) -> f64 {
+    let top = v.amax();
+    if top > 0.0 && top.is_finite() {
+        top * (v / top).norm()
+    } else {
+        top
+    }
+}
+
 fn normal(g: &mut SplitMix64) -> f64 {
     // Box-Muller; u1 in (0, 1] so that ln is finite.
     let u1 = 1.0 - g.uniform(0.0, 1.0);
@@ -771,7 +789,7 @@ fn run<const N: usize>(
     let mut k = 0usize;
     loop {
         let t = k as f64 * h;
-        if w.norm() <= tol.position && z.norm() <= tol.velocity {
+        if norm(&w) <= tol.position && norm(&z) <= tol.velocity {
             t_arrival = Some(t);
             break;
         }
@@ -794,7 +812,10 @@ fn run<const N: usize>(
                 finish = Some((seq.len() - j, seq[*j]));
             }
         }
-        if finish.is_none() && k < arrive_at && arrive_at - k <= FINISH_SAMPLES {
+        // Within the finishing window the state is a few samples' motion
+        // from rest (the guard keeps overflowed units out of the program).
+        let near = norm(&ws) + norm(&zs) < 1e12;
+        if finish.is_none() && near && k < arrive_at && arrive_at - k <= FINISH_SAMPLES {
             let m = arrive_at - k;
             cached = [m, m + 1]
                 .into_iter()
@@ -890,6 +911,9 @@ fn run<const N: usize>(
             }
         }
         k += 1;
+        if !(w.iter().chain(z.iter()).all(|x| x.is_finite())) {
+            return Err(ReplanError::Diverged { t: k as f64 * h });
+        }
     }
     times.sort_by(f64::total_cmp);
     Ok(ReplanReport {
@@ -897,8 +921,8 @@ fn run<const N: usize>(
         t_arrival,
         t_planned,
         final_error: FinalError {
-            position: w.norm(),
-            velocity: z.norm(),
+            position: norm(&w),
+            velocity: norm(&z),
         },
         resolves: times.len(),
         ns_per_resolve: ResolveTimes {
