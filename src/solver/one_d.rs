@@ -41,8 +41,16 @@ pub fn solve_bound(x: f64, v: f64, rbar: f64) -> BangBang {
     let pl = rbar.mul_add(x, -ph);
     let side = v.mul_add(0.5 * v.abs(), ph) + pl;
     let m = if side >= 0.0 { 1.0 } else { -1.0 };
-    let (v, ph, pl) = (m * v, m * ph, m * pl);
-    let q = (v.mul_add(0.5 * v, ph) + pl).max(0.0);
+    let (mv, ph, pl) = (m * v, m * ph, m * pl);
+    let q = mv.mul_add(0.5 * mv, ph) + pl;
+    finish(v, m, q, rbar)
+}
+
+/// The bang-bang law from the mirrored radicand `q = v^2/2 + m rbar x`
+/// (`m` the side of the switching curve).
+fn finish(v: f64, m: f64, q: f64, rbar: f64) -> BangBang {
+    let q = q.max(0.0);
+    let v = m * v;
     let s = q.sqrt() / rbar;
     let t_final = v / rbar + 2.0 * s;
     if s == 0.0 {
@@ -58,6 +66,108 @@ pub fn solve_bound(x: f64, v: f64, rbar: f64) -> BangBang {
         s1: s,
         u_final: m,
     }
+}
+
+/// A double-double number `hi + lo` (about 106 bits) from error-free
+/// transformations, for the one radicand that cancels.
+#[derive(Debug, Clone, Copy)]
+struct Dd {
+    hi: f64,
+    lo: f64,
+}
+
+impl Dd {
+    fn from(x: f64) -> Dd {
+        Dd { hi: x, lo: 0.0 }
+    }
+
+    /// `a b` exactly (fused multiply-add two-product).
+    fn product(a: f64, b: f64) -> Dd {
+        let p = a * b;
+        Dd {
+            hi: p,
+            lo: a.mul_add(b, -p),
+        }
+    }
+
+    fn add(self, o: Dd) -> Dd {
+        // Knuth's two-sum of the high parts, then the low parts.
+        let s = self.hi + o.hi;
+        let bb = s - self.hi;
+        let e = (self.hi - (s - bb)) + (o.hi - bb) + self.lo + o.lo;
+        let hi = s + e;
+        Dd {
+            hi,
+            lo: e - (hi - s),
+        }
+    }
+
+    fn mul(self, o: Dd) -> Dd {
+        let p = Dd::product(self.hi, o.hi);
+        let lo = p.lo + (self.hi * o.lo + self.lo * o.hi);
+        let hi = p.hi + lo;
+        Dd {
+            hi,
+            lo: lo - (hi - p.hi),
+        }
+    }
+
+    fn scale(self, k: f64) -> Dd {
+        self.mul(Dd::from(k))
+    }
+
+    /// Square root by one Newton step from the f64 root.
+    fn sqrt(self) -> Dd {
+        let r = self.hi.sqrt();
+        if r == 0.0 {
+            return Dd::from(0.0);
+        }
+        // r + (self - r^2) / (2 r).
+        let residual = self.add(Dd::product(r, r).scale(-1.0));
+        Dd::from(r).add(Dd::from(residual.hi / (2.0 * r)))
+    }
+
+    fn value(self) -> f64 {
+        self.hi + self.lo
+    }
+}
+
+/// The colinear problem from the data's vectors (`z0` along `w0`, `w0`
+/// nonzero), along the line of `w0`: `x = |w0|`, `v = (w0 . z0) / |w0|`.
+/// Both carry a rounding, and next to the switching curve the radicand
+/// `v^2/2 + m rbar x` cancels what they carry (T off by 2.2e-10 on data 1e5
+/// from the goal); here it is formed in double-double from the components
+/// as `(D^2 + 2 m rbar S^(3/2)) / (2 S)`, `D = w0 . z0`, `S = |w0|^2`, so `T`
+/// keeps full relative accuracy for the data as given.
+pub fn solve_colinear(w0: &[f64], z0: &[f64], rbar: f64) -> BangBang {
+    let dot = w0
+        .iter()
+        .zip(z0)
+        .fold(Dd::from(0.0), |acc, (a, b)| acc.add(Dd::product(*a, *b)));
+    let sq = w0
+        .iter()
+        .fold(Dd::from(0.0), |acc, a| acc.add(Dd::product(*a, *a)));
+    if sq.hi == 0.0 {
+        return solve_bound(0.0, dot.value(), rbar);
+    }
+    let norm = sq.sqrt();
+    let (x, v) = (norm.value(), dot.value() / norm.value());
+    // 2 rbar S^(3/2) and D^2 and D |D|.
+    let cube = sq.mul(norm).scale(2.0 * rbar);
+    let d2 = dot.mul(dot);
+    let side = if dot.hi >= 0.0 {
+        d2.add(cube)
+    } else {
+        cube.add(d2.scale(-1.0))
+    };
+    let m = if side.hi >= 0.0 { 1.0 } else { -1.0 };
+    let numerator = d2.add(cube.scale(m));
+    let q = numerator.value() / (2.0 * sq.value());
+    if !(q.is_finite() && x.is_finite() && v.is_finite()) {
+        // Squares beyond f64 (the caller scales the data near 1): the plain form.
+        return solve_bound(x, v, rbar);
+    }
+    finish(v, m, q, rbar)
 }
 
 #[cfg(test)]

@@ -1,0 +1,113 @@
+//! Colinear data next to the 1-D switching curve, in 2-D and 3-D: the
+//! radicand `v^2/2 - rbar x` of the projected data cancels there, so it is
+//! formed from the components in double-double. Checked against an
+//! independent double-double evaluation of the exact data's projection
+//! (`tests/common`) from 1 ulp to 1e-3 off the curve, on both sides, and on
+//! the data found from outside (issue 12), against its 50-digit value.
+
+mod common;
+use common::{d, D};
+use nalgebra::{SVector, Vector3};
+use tangent::rng::SplitMix64;
+
+/// The 1-D minimum time of the exact data's projection on the line of
+/// `w0`, in double-double: `x = |w0|`, `v = w0.z0 / |w0|`.
+fn reference<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>, rbar: f64) -> f64 {
+    let (mut dot, mut sq) = (d(0.0), d(0.0));
+    for i in 0..N {
+        dot += d(w0[i]) * d(z0[i]);
+        sq += d(w0[i]) * d(w0[i]);
+    }
+    let x = sq.sqrt();
+    let v = dot / x;
+    let r = d(rbar);
+    // side = v|v|/2 + r x; mirror so that it is >= 0.
+    let side = if v.hi() >= 0.0 {
+        v * v / 2.0 + r * x
+    } else {
+        r * x - v * v / 2.0
+    };
+    let m = if side.hi() >= 0.0 { 1.0 } else { -1.0 };
+    let q: D = v * v / 2.0 + r * x * m;
+    let t = (v * m + q.sqrt() * 2.0) / r;
+    t.hi()
+}
+
+#[test]
+fn the_data_found_from_outside_is_exact_and_within_its_bounds() {
+    let w = Vector3::new(1139071.8301929878, 820691.697229938, -682482.5893525546);
+    let z = Vector3::new(-16663.534573088797, -12005.936858539464, 9984.069416658875);
+    let rbar = 167.03679725559826;
+    let s = tangent::solve(&w, &z, rbar).unwrap();
+    // 50-digit values of the exact data (mpmath), rounded to f64: the 1-D
+    // time of its projection (the velocity is 1.1e-16 rad off the line),
+    // 136.71436260199250178, and the stop-then-go upper bound,
+    // 136.71436260202409065.
+    let exact = 136.714_362_601_992_5;
+    let stop_then_go = 136.714_362_602_024_1;
+    assert!(
+        ((s.t_final() - exact) / exact).abs() < 4.0 * f64::EPSILON,
+        "{}",
+        s.t_final()
+    );
+    assert!(s.t_final() <= stop_then_go);
+    // The generic and slice entry points give the same answer.
+    let slice = tangent::solve_slice(w.as_slice(), z.as_slice(), rbar).unwrap();
+    assert_eq!(slice.t_final(), s.t_final());
+    assert!(tangent::verify::verify(&s).check().is_ok());
+}
+
+fn unit3(g: &mut SplitMix64) -> Vector3<f64> {
+    loop {
+        let v = Vector3::new(
+            g.uniform(-1.0, 1.0),
+            g.uniform(-1.0, 1.0),
+            g.uniform(-1.0, 1.0),
+        );
+        if v.norm() > 0.1 && v.norm() <= 1.0 {
+            return v.normalize();
+        }
+    }
+}
+
+#[test]
+fn colinear_data_next_to_the_switching_curve_keeps_full_accuracy() {
+    let mut g = SplitMix64::new(12);
+    let mut worst = 0.0f64;
+    let mut cases = 0;
+    for k in 0..4000 {
+        // Off the curve by a relative 1e-16 .. 1e-3 (log-uniform), either side.
+        let off = 10f64.powf(g.uniform(-16.0, -3.0)) * if k % 2 == 0 { 1.0 } else { -1.0 };
+        let x = 10f64.powf(g.uniform(-3.0, 6.0));
+        let rbar = 10f64.powf(g.uniform(-1.0, 3.0));
+        let v = -(2.0 * rbar * x).sqrt() * (1.0 + off);
+        let u = unit3(&mut g);
+        let (w, z) = (u * x, u * v);
+        let s = tangent::solve(&w, &z, rbar).unwrap();
+        if !matches!(s.case, tangent::Case::BangBang(_)) {
+            continue; // not colinear to within rounding: the planar solver's
+        }
+        let t = reference(&w, &z, rbar);
+        let err = ((s.t_final() - t) / t).abs();
+        worst = worst.max(err);
+        assert!(
+            err <= 1e-12,
+            "w {w:?} z {z:?} rbar {rbar}: T {} vs {t}",
+            s.t_final()
+        );
+        // 2-D along the first two components, and the slice entry point.
+        let w2 = nalgebra::Vector2::new(u[0] * x, u[1] * x);
+        let z2 = nalgebra::Vector2::new(u[0] * v, u[1] * v);
+        let s2 = tangent::solve(&w2, &z2, rbar).unwrap();
+        if matches!(s2.case, tangent::Case::BangBang(_)) {
+            let t2 = reference(&w2, &z2, rbar);
+            assert!(((s2.t_final() - t2) / t2).abs() <= 1e-12);
+        }
+        let slice = tangent::solve_slice(w.as_slice(), z.as_slice(), rbar).unwrap();
+        assert_eq!(slice.t_final(), s.t_final());
+        cases += 1;
+    }
+    eprintln!("{cases} colinear cases, worst relative error {worst:.1e}");
+    assert!(cases > 2000, "{cases}");
+    assert!(worst < 16.0 * f64::EPSILON, "{worst:e}");
+}
