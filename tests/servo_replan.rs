@@ -339,8 +339,8 @@ fn bad_specifications_are_rejected() {
     };
     assert!(!replan(&capped).unwrap().arrived);
     // Disturbances of 1e300: a report with finite numbers (norms of states
-    // near the top of f64 do not overflow), or an error once the state
-    // itself overflows; never non-finite numbers in a report.
+    // near the top of f64 do not overflow), or an error once the state or
+    // its minimum time leaves f64; never non-finite numbers in a report.
     let mut huge = good.clone();
     for sigma in [1e300, 1e150] {
         huge.disturbance = Some(Disturbance::Noise { sigma, seed: 1 });
@@ -349,7 +349,13 @@ fn bad_specifications_are_rejected() {
                 assert!(!r.arrived);
                 assert!(r.final_error.position.is_finite() && r.final_error.velocity.is_finite());
             }
-            Err(e) => assert!(matches!(e, ReplanError::Diverged { .. }), "{e}"),
+            Err(e) => assert!(
+                matches!(
+                    e,
+                    ReplanError::Diverged { .. } | ReplanError::Resolve { .. }
+                ),
+                "{e}"
+            ),
         }
     }
     for (field, change) in cases {
