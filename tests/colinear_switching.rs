@@ -111,3 +111,10 @@ fn colinear_data_next_to_the_switching_curve_keeps_full_accuracy() {
     assert!(cases > 2000, "{cases}");
     assert!(worst < 16.0 * f64::EPSILON, "{worst:e}");
 }
+
+#[test]
+fn at_the_goal_the_line_is_the_velocitys() {
+    // Brake for 2 s over 2 m, then back from rest: T = 2 + 2 sqrt(2).
+    let b = tangent::solver::one_d::solve_colinear(&[0.0; 3], &[0.0, -2.0, 0.0], 1.0);
+    assert!((b.t_final - (2.0 + 2.0 * 2f64.sqrt())).abs() < 1e-15);
+}

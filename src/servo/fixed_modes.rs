@@ -416,19 +416,17 @@ impl PolyMatrix {
         self.rank_at(s) == self.rows
     }
 
-    /// Where this (wide) matrix loses full row rank: `None` when it has full
-    /// row rank at every complex `s`, `Some(points)` when it loses it at the
-    /// points listed (roots of its nonzero maximal minor of least degree),
-    /// or at every `s` (an empty list with `everywhere`).
-    fn rank_loss(&self) -> Result<RankLoss, FixedModeError> {
+    /// Whether this (wide) matrix has full row rank at every complex `s`:
+    /// at a generic point, and at every root of its first nonzero maximal
+    /// minor (the only points where the rank can drop).
+    fn full_rank_everywhere(&self) -> Result<bool, FixedModeError> {
         let r = self.rows;
         // Generic rank, at a point no structured example sits on.
         if self.cols < r || !self.full_row_rank_at(Complex::new(0.618_034, 0.577_215)) {
-            return Ok(RankLoss::Everywhere);
+            return Ok(false);
         }
         // The first nonzero maximal minor in column order (the leading
-        // square block's determinant when it is nonzero): the rank drops
-        // only at its roots.
+        // square block's determinant when it is nonzero).
         let mut cols: Vec<usize> = (0..r).collect();
         let mut tried = 0;
         let minor = loop {
@@ -454,31 +452,14 @@ impl PolyMatrix {
                 cols[k] = cols[k - 1] + 1;
             }
         };
-        let points: Vec<_> = minor
-            .roots()?
-            .into_iter()
-            .filter(|&s| !self.full_row_rank_at(s))
-            .collect();
-        Ok(if points.is_empty() {
-            RankLoss::Nowhere
-        } else {
-            RankLoss::At(points)
-        })
+        Ok(minor.roots()?.into_iter().all(|s| self.full_row_rank_at(s)))
     }
 }
 
-/// Most maximal minors [`PolyMatrix::rank_loss`] evaluates before giving up
+/// Most maximal minors [`PolyMatrix::full_rank_everywhere`] evaluates before giving up
 /// (the matrix has full rank at a generic point, so some minor is nonzero;
 /// structured zeros can hide it behind many).
 const MAX_MINORS: usize = 4096;
-
-/// Where a polynomial matrix loses full row rank.
-#[derive(Debug, Clone, PartialEq)]
-enum RankLoss {
-    Nowhere,
-    At(Vec<Complex<f64>>),
-    Everywhere,
-}
 
 /// A two-agent system `A(s) x = B1(s) u1 + B2(s) u2`, with `B1` the
 /// `n1 x m1` block of agent 1 (its states first) and `B2` the `n2 x m2`
@@ -620,7 +601,7 @@ impl TwoAgents {
         // [A, diag(B1, B2)].
         let b = PolyMatrix::join(&self.b1, &z(n1, m2), &z(n - n1, m1), &self.b2);
         let whole = PolyMatrix::join(&self.a, &b, &z(0, n), &z(0, m1 + m2));
-        let controllable = |m: &PolyMatrix| m.rank_loss().map(|l| l == RankLoss::Nowhere);
+        let controllable = |m: &PolyMatrix| m.full_rank_everywhere();
         let conditions = Conditions {
             subsystem_1: controllable(&sub1)?,
             subsystem_2: controllable(&sub2)?,

@@ -341,11 +341,7 @@ fn solve_scaled<const N: usize>(
         Span::Line => {
             // From the data's components: the projection's rounding would
             // cancel in the radicand next to the switching curve.
-            let b = if red.w[0] > 0.0 {
-                one_d::solve_colinear(w0.as_slice(), z0.as_slice(), rbar)
-            } else {
-                one_d::solve_bound(red.w[0], red.z[0], rbar)
-            };
+            let b = one_d::solve_colinear(w0.as_slice(), z0.as_slice(), rbar);
             let e = Vector2::new(b.u_final, 0.0);
             let p = if b.s1 < b.t_final {
                 -e / b.s1

@@ -132,8 +132,9 @@ impl Dd {
     }
 }
 
-/// The colinear problem from the data's vectors (`z0` along `w0`, `w0`
-/// nonzero), along the line of `w0`: `x = |w0|`, `v = (w0 . z0) / |w0|`.
+/// The colinear problem from the data's vectors (`z0` along `w0`), along
+/// the line of `w0`: `x = |w0|`, `v = (w0 . z0) / |w0|` (along `z0`, with
+/// `v = |z0|`, when `w0 = 0`).
 /// Both carry a rounding, and next to the switching curve the radicand
 /// `v^2/2 + m rbar x` cancels what they carry (T off by 2.2e-10 on data 1e5
 /// from the goal); here it is formed in double-double from the components
@@ -148,7 +149,13 @@ pub fn solve_colinear(w0: &[f64], z0: &[f64], rbar: f64) -> BangBang {
         .iter()
         .fold(Dd::from(0.0), |acc, a| acc.add(Dd::product(*a, *a)));
     if sq.hi == 0.0 {
-        return solve_bound(0.0, dot.value(), rbar);
+        // At the goal: the line is the velocity's, with no radicand to cancel.
+        let speed = z0
+            .iter()
+            .fold(Dd::from(0.0), |acc, a| acc.add(Dd::product(*a, *a)))
+            .sqrt()
+            .value();
+        return solve_bound(0.0, speed, rbar);
     }
     let norm = sq.sqrt();
     let (x, v) = (norm.value(), dot.value() / norm.value());
