@@ -45,6 +45,7 @@ pub mod robot;
 pub(crate) mod scale;
 pub mod servo;
 pub mod solver;
+pub mod timing;
 pub mod tolerances;
 pub mod verify;
 

@@ -236,3 +236,51 @@ pub const FIXED_MODE_RANK: f64 = 1e-8;
 /// the sum of the absolute terms that formed them are rounding left by
 /// cancellation, and dropped.
 pub const POLY_CANCELLATION: f64 = 1e-12;
+
+/// Re-timing: a stage's interval of `s''` counts as non-empty when its
+/// ends cross by at most this fraction of their size (rounding in the
+/// bounds that formed them).
+pub const STAGE_EMPTY: f64 = 1e-12;
+
+/// Re-timing: the tip's cone `|A u + B x| <= rbar` is taken as the strip it
+/// nearly is when `|A x B| <= CONE_PARALLEL |A| |B|` (on a straight path
+/// `A` and `B` are parallel to rounding); the norm then changes by a
+/// relative `CONE_PARALLEL^2 / 2` at most.
+pub const CONE_PARALLEL: f64 = 1e-8;
+
+/// Re-timing: bisection steps at most for a stage with a cone (each halves
+/// the interval; it stops earlier when the interval stops shrinking in f64).
+pub const STAGE_BISECTION: usize = 200;
+
+/// Re-timing: the grid the automatic choice starts from (stages).
+pub const RETIME_START_STAGES: usize = 500;
+
+/// Re-timing: the largest grid (stages).
+pub const RETIME_MAX_STAGES: usize = 1 << 17;
+
+/// Re-timing: the automatic grid is refined until the estimate of `T`'s
+/// discretisation error (the change from every other grid point) is below
+/// this fraction of `T`.
+pub const RETIME_TIME_ERROR: f64 = 1e-4;
+
+/// Re-timing: every limit is tightened by this fraction for the motion
+/// between grid points, which the grid does not constrain.
+pub const RETIME_MARGIN: f64 = 1e-4;
+
+/// Re-timing: the path's knots are solved to this fraction of the IK
+/// tolerances ([`IK_POSITION`], [`IK_ORIENTATION`]), or until Newton stops
+/// improving: `q_ss` between knots comes from `q` at them, so an error `e`
+/// in `q` shows as `e / h^2` there.
+pub const PATH_POLISH: f64 = 1e-5;
+
+/// Re-timing: instants per stage (both ends included) at which the
+/// automatic grid checks the motion against the untightened limits; a
+/// value above a limit refines the grid.
+pub const RETIME_CHECK_POINTS: usize = 4;
+
+/// Re-timing: a limit holds at a check point when the value is at most
+/// this fraction above it (rounding in the path's derivatives).
+pub const RETIME_LIMIT_SLACK: f64 = 1e-9;
+
+/// Re-timing: the automatic grid is not refined beyond this many stages.
+pub const RETIME_AUTO_MAX_STAGES: usize = 16_000;

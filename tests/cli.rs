@@ -177,23 +177,56 @@ fn move_plans_within_the_limits_and_writes_the_joint_trajectory() {
     assert_eq!(rows as u64, s["samples"].as_u64().unwrap());
     assert_eq!(text.lines().next().unwrap().split(',').count(), 1 + 3 * 6);
     let _ = std::fs::remove_file(&csv);
-    // Far above the found bound: a violation, exit status 1.
+    // Far above the found bound, with the law's timing: a violation, exit
+    // status 1.
+    let auto_t = s["T_law"].as_f64().unwrap();
+    assert!(s["T"].as_f64().unwrap() < auto_t);
     let fast = format!("{}", 4.0 * s["rbar"].as_f64().unwrap());
-    let args = [
+    let ur5e = urdf("ur5e");
+    let mut args = vec![
         "move",
         "--robot",
-        &urdf("ur5e"),
+        &ur5e,
         "--q0",
         "0.3,-1.6,1.8,-1.8,-1.57,0",
         "--goal",
         "0.3,0.4,0.4",
         "--rbar",
         &fast,
+        "--timing",
+        "law",
     ];
     let (code, out, _) = tangent(&args, "");
     assert_eq!(code, 1);
     let s: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(s["limits"]["first_violation"]["limit_kind"], "velocity");
+    assert_eq!(s["timing"], "law");
+    assert!(s["retiming"].is_null());
+    // The same path re-timed: within the limits, slowed only where a joint's
+    // velocity binds, so faster than the law that fits the limits.
+    args.truncate(args.len() - 2);
+    let (code, out, err) = tangent(&args, "");
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(s["timing"], "optimal");
+    assert_eq!(s["limits"]["ok"], true);
+    let t = s["T"].as_f64().unwrap();
+    assert!(t < auto_t && t > s["T_law"].as_f64().unwrap(), "{s}");
+    let r = &s["retiming"];
+    assert_eq!(r["T"].as_f64().unwrap(), t);
+    assert_eq!(r["kept_law"], false);
+    let binding = r["binding"].as_array().unwrap();
+    assert!(binding
+        .iter()
+        .any(|b| b["constraint"] == "joint_velocity" && b["joint"] == "shoulder_pan_joint"));
+    assert!(binding
+        .iter()
+        .any(|b| b["constraint"] == "tip_acceleration"));
+    assert_eq!(binding.last().unwrap()["t"][1].as_f64().unwrap(), t);
+    args.extend(["--timing", "fastest"]);
+    let (code, _, err) = tangent(&args, "");
+    assert_eq!(code, 2);
+    assert!(err.contains("--timing"), "{err}");
 }
 
 #[test]

@@ -30,6 +30,7 @@ pub struct Cli {
 
 /// Subcommands.
 #[derive(Debug, Subcommand)]
+#[allow(clippy::large_enum_variant)] // parsed once per process
 pub enum Command {
     /// Solve a batch: JSON lines {"w0":[..],"z0":[..],"rbar":r,"id":..} in,
     /// one result or error record a line out, in order.
@@ -141,9 +142,15 @@ pub enum Command {
         /// they replace the URDF's.
         #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         joint_accel: Option<Vec<f64>>,
-        /// With `--rbar auto`: the largest bound chosen (m/s^2).
+        /// With `--rbar auto`: the largest bound chosen (m/s^2); with
+        /// `--timing optimal` also the tip's bound when re-timing.
         #[arg(long, allow_hyphen_values = true)]
         rbar_max: Option<f64>,
+        /// `optimal`: the fastest timing of the planned path within the
+        /// joint limits and the tip bound (reachability analysis); `law`:
+        /// the bilinear tangent law's own timing.
+        #[arg(long, default_value = "optimal")]
+        timing: String,
         /// Samples per second of the joint trajectory.
         #[arg(long, default_value_t = 1000.0)]
         rate: f64,
@@ -388,6 +395,9 @@ pub enum CliError {
     /// The planner rejected the request.
     #[error("{0}")]
     Planner(#[from] crate::planner::PlannerError),
+    /// The re-timing rejected its input.
+    #[error("{0}")]
+    Timing(#[from] crate::timing::TimingError),
     /// A re-planning specification was rejected.
     #[error("{0}")]
     Replan(#[from] crate::servo::replan::ReplanError),
@@ -535,6 +545,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             rbar,
             joint_accel,
             rbar_max,
+            timing,
             rate,
             free_orientation,
             orientation,
@@ -542,6 +553,9 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             scene,
             padding,
         } => {
+            let timing = crate::timing::TimingMode::parse(&timing).ok_or_else(|| {
+                CliError::Argument(format!("--timing must be `law` or `optimal`, got {timing}"))
+            })?;
             let rbar = match rbar.as_str() {
                 "auto" => None,
                 s => Some(s.parse::<f64>().map_err(|_| {
@@ -559,6 +573,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                 rbar,
                 joint_accel: joint_accel.as_deref(),
                 rbar_max,
+                timing,
                 rate,
                 free: free_orientation,
                 orientation: orientation.as_deref(),

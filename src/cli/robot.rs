@@ -13,6 +13,10 @@ use crate::robot::motion::{follow, JointTrajectory, LimitReport, Orientation, Vi
 use crate::robot::rbar::{max_rbar, RbarOptions};
 use crate::robot::workspace::WorkspaceOptions;
 use crate::robot::{Chain, LoadOptions, Robot, Workspace};
+use crate::timing::{
+    retime, Constraint, RetimeOptions, Retimed, TimingLimits, TimingMode, TimingStatus,
+};
+use crate::tolerances;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde_json::{json, Value};
 use std::io::Write;
@@ -290,8 +294,11 @@ pub struct MoveArgs<'a> {
     pub rbar: Option<f64>,
     /// Joint acceleration limits replacing the URDF's (one, or one per joint).
     pub joint_accel: Option<&'a [f64]>,
-    /// The largest automatic bound.
+    /// The largest automatic bound (and the tip bound of an optimal timing
+    /// with an automatic `rbar`).
     pub rbar_max: Option<f64>,
+    /// The law's timing, or the fastest along its path.
+    pub timing: TimingMode,
     /// Sample rate (Hz).
     pub rate: f64,
     /// Leave the orientation free.
@@ -442,8 +449,30 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
             a.rate
         )));
     }
-    let traj: JointTrajectory = follow(&chain, &plan, &goal, a.q0, orientation, a.rate)?;
-    let report = traj.check_limits(&chain);
+    let law: JointTrajectory = follow(&chain, &plan, &goal, a.q0, orientation, a.rate)?;
+    let law_report = law.check_limits(&chain);
+    let (traj, report, retiming) = match a.timing {
+        TimingMode::Law => (law, law_report, None),
+        TimingMode::Optimal => {
+            let tip_bound = a.rbar.unwrap_or(rbar_options.highest);
+            let timed = optimal_timing(&chain, &plan, &goal, a.q0, orientation, tip_bound, a.rate)?;
+            // The law is the fastest timing of its path when it is within
+            // the limits and no slower: then it is kept, exactly.
+            let keep_law = law_report.ok()
+                && timed
+                    .retimed
+                    .as_ref()
+                    .is_none_or(|r| plan.t_final() <= r.t_final);
+            match (keep_law, timed.sampled) {
+                (false, Some((traj, report))) => (traj, report, Some(timed.summary)),
+                (_, _) => {
+                    let mut summary = timed.summary;
+                    summary["kept_law"] = json!(true);
+                    (law, law_report, Some(summary))
+                }
+            }
+        }
+    };
     let collision = match &scene {
         Some(scene) => {
             let model = collision_model(&robot, &chain, a.urdf)?;
@@ -468,7 +497,10 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
         "rbar_from_limits": a.rbar.is_none(),
         "binding_above_rbar": binding.as_ref().map(violation_json),
         "plans_evaluated": evaluations,
-        "T": plan.t_final(),
+        "timing": a.timing.name(),
+        "T": traj.times.last().copied().unwrap_or(0.0),
+        "T_law": plan.t_final(),
+        "retiming": retiming,
         "samples": traj.len(),
         "rate_hz": a.rate,
         "q_final": traj.q_at(last),
@@ -488,6 +520,98 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
             EXIT_RECORD_ERRORS
         },
     )
+}
+
+/// An optimal timing of a move: the re-timed path (when the start can be
+/// kept), its samples at the output rate with their limit report, and the
+/// summary's `retiming` object.
+struct Timed {
+    retimed: Option<Retimed>,
+    sampled: Option<(JointTrajectory, LimitReport)>,
+    summary: Value,
+}
+
+/// Re-times the path of `plan` within the chain's limits and `tip_bound`,
+/// sampled at `rate`.
+fn optimal_timing(
+    chain: &Chain,
+    plan: &crate::Solution<3>,
+    goal: &Vector3<f64>,
+    q0: &[f64],
+    orientation: Orientation,
+    tip_bound: f64,
+    rate: f64,
+) -> Result<Timed, CliError> {
+    let limits = TimingLimits::from_chain(chain, tip_bound);
+    let options = RetimeOptions::default();
+    let r = retime(chain, plan, goal, q0, orientation, &limits, &options)?;
+    let mut summary = json!({
+        "T": null,
+        "tip_bound": tip_bound,
+        "stages": r.stages(),
+        "error_estimate": r.error_estimate,
+        "margin": r.margin,
+        "status": "ok",
+        "kept_law": false,
+    });
+    if let TimingStatus::Infeasible {
+        x0,
+        limit,
+        constraint,
+    } = r.status
+    {
+        summary["status"] = json!("infeasible");
+        summary["reason"] = json!(format!(
+            "the start's speed along the path (s'^2 = {x0}) is above what {} allows there ({limit}): the law's timing is kept",
+            constraint_name(chain, constraint)
+        ));
+        return Ok(Timed {
+            retimed: None,
+            sampled: None,
+            summary,
+        });
+    }
+    let check = r.check(Some(chain), &limits, tolerances::RETIME_CHECK_POINTS);
+    summary["T"] = json!(r.t_final);
+    summary["check"] = json!({
+        "joint_velocity_ratio": check.joint_velocity.0,
+        "joint_acceleration_ratio": check.joint_acceleration.0,
+        "tip_acceleration_ratio": check.tip_acceleration.0,
+        "path_error": check.path_error,
+    });
+    summary["binding"] = r
+        .bindings()
+        .iter()
+        .map(|b| {
+            json!({
+                "constraint": b.constraint.kind(),
+                "joint": b.constraint.joint().map(|j| chain.joints()[j].name.clone()),
+                "s": b.s,
+                "t": b.t,
+            })
+        })
+        .collect();
+    let sampled = r.sample(rate).map(|(traj, _)| {
+        let report = traj.check_limits(chain);
+        (traj, report)
+    });
+    Ok(Timed {
+        retimed: Some(r),
+        sampled,
+        summary,
+    })
+}
+
+/// A constraint in words, with its joint's name.
+fn constraint_name(chain: &Chain, c: Constraint) -> String {
+    match c.joint() {
+        Some(j) => format!(
+            "`{}`'s {}",
+            chain.joints()[j].name,
+            c.kind().replace('_', " ")
+        ),
+        None => c.kind().replace('_', " "),
+    }
 }
 
 /// Four decimal places in [1e-3, 1e6), four significant digits in

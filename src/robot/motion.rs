@@ -22,7 +22,7 @@ use super::chain::{Chain, Kinematics, TaskRows};
 use super::ik::{damped_factor, pose_errors, rotation_error};
 
 use crate::error::RobotError;
-use crate::solver::Solution;
+use crate::solver::{Solution, State};
 use crate::tolerances;
 use nalgebra::{Cholesky, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6, LU, U6};
 
@@ -410,8 +410,38 @@ pub fn follow(
         index: 0,
         value: rate_hz,
     })?;
-    let n = chain.dof();
     let tf = plan.t_final();
+    let expected_f = (tf * rate_hz).ceil() + 2.0;
+    follow_states(chain, goal, q0, orientation, tf, expected_f, samples, 1.0)
+}
+
+/// Follows the tip states `states` (positions relative to `goal`, times in
+/// `[0, tf]`, non-decreasing; a time may repeat, with the acceleration of
+/// the other side of a switch) from `q0`; `expected` is how many there are,
+/// for the size check. The orientation's turn runs over `[0, tf]`. Newton
+/// stops at `polish` times the IK tolerances (at least one, or until it
+/// stops improving): a path whose knots are interpolated wants them to
+/// rounding, since an error `e` in `q` is an error `e / h^2` in `q_ss`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn follow_states(
+    chain: &Chain,
+    goal: &Vector3<f64>,
+    q0: &[f64],
+    orientation: Orientation,
+    tf: f64,
+    expected_f: f64,
+    samples: impl Iterator<Item = State<3>>,
+    polish: f64,
+) -> Result<JointTrajectory, RobotError> {
+    let mut samples = samples.peekable();
+    let Some(first) = samples.peek().copied() else {
+        return Err(RobotError::InvalidValue {
+            field: "states",
+            index: 0,
+            value: f64::NAN,
+        });
+    };
+    let n = chain.dof();
     let mut res = Resolver {
         k: chain.kinematics(),
         rate_cols: vec![(Vector3::zeros(), Vector3::zeros()); n],
@@ -419,7 +449,7 @@ pub fn follow(
         tmp: vec![0.0; n],
     };
     chain.kinematics_into(q0, &mut res.k);
-    let start = goal + plan.state(0.0).position;
+    let start = goal + first.position;
     // Position tolerances are relative to the plan's size: rounding in FK
     // and in `goal + w` grows with the lengths involved.
     let size = chain
@@ -449,7 +479,6 @@ pub fn follow(
         total: turn,
     };
 
-    let expected_f = (tf * rate_hz).ceil() + 2.0;
     let bytes = expected_f * (8.0 + 24.0 * n as f64);
     if !(bytes <= MAX_TRAJECTORY_BYTES as f64) {
         return Err(RobotError::TooLarge {
@@ -485,7 +514,8 @@ pub fn follow(
             // task-space part of it; on a redundant chain the null-space
             // part stays, so the order matters there.
             let dt = s.t - last_t;
-            let have_jerk = index > 1;
+            // A repeated time (the two sides of a switch) has no jerk.
+            let have_jerk = index > 1 && last_dt > 0.0;
             for (((v, &a), &b), &b0) in q.iter_mut().zip(&qd).zip(&qdd).zip(&qdd_prev) {
                 let jerk = if have_jerk { (b - b0) / last_dt } else { 0.0 };
                 *v += dt * (a + dt * (0.5 * b + dt * jerk / 6.0));
@@ -498,11 +528,16 @@ pub fn follow(
         let rotation = (rows == TaskRows::Pose).then_some(&rot);
         // Newton on the pose.
         let mut iteration = 0;
+        let mut last = f64::INFINITY;
         let (ep, eo) = loop {
             chain.kinematics_into(&q, &mut res.k);
             let (ep, eo) = pose_errors(&position, rotation, &res.k);
-            let converged = ep.norm() <= ik_position && eo.norm() <= tolerances::IK_ORIENTATION;
-            if converged || iteration == tolerances::TRACKING_ITERATIONS {
+            // The error in units of the IK tolerances.
+            let size = (ep.norm() / ik_position).max(eo.norm() / tolerances::IK_ORIENTATION);
+            // Polishing stops where rounding stops Newton improving.
+            let stalled = size <= 1.0 && size > 0.5 * last;
+            last = size;
+            if size <= polish || stalled || iteration == tolerances::TRACKING_ITERATIONS {
                 break (ep.norm(), eo.norm());
             }
             iteration += 1;
