@@ -280,9 +280,12 @@ pub struct Retimed {
     pub t_final: f64,
     /// `|T - T'|` with `T'` on every other grid point (s).
     pub error_estimate: f64,
-    /// The margin the limits were tightened by (the option's, or 0 for a
-    /// moving start that the option's makes infeasible).
+    /// The margin the joint limits were tightened by (the option's, or 0
+    /// for a moving start that the option's makes infeasible).
     pub margin: f64,
+    /// Whether the tip bound was tightened by it too (not for a moving
+    /// start that uses the bound to the full, as the law's does).
+    pub tip_margin: bool,
     /// Grids tried, the last one kept.
     pub refinements: usize,
 }
@@ -518,12 +521,19 @@ pub fn retime_path(
     let mut fine = solve_grid(&path, &grid, &tight, options.method)?;
     if matches!(fine.status, TimingStatus::Infeasible { .. }) && margin > 0.0 {
         // A moving start that uses a limit to the full (the law's own start
-        // uses all of rbar) is infeasible only by the margin: then the
-        // limits themselves, and the check says how the motion between
-        // grid points holds them.
-        let exact = solve_grid(&path, &grid, limits, options.method)?;
-        if exact.status == TimingStatus::Ok {
-            (margin, tight, fine) = (0.0, limits.clone(), exact);
+        // uses all of rbar) is infeasible only by the margin: then the tip
+        // bound itself, and if need be every limit itself; the check says
+        // how the motion between grid points holds them.
+        let tip_exact = TimingLimits {
+            rbar: limits.rbar,
+            ..tight.clone()
+        };
+        for (m, l) in [(margin, tip_exact), (0.0, limits.clone())] {
+            let p = solve_grid(&path, &grid, &l, options.method)?;
+            if p.status == TimingStatus::Ok {
+                (margin, tight, fine) = (m, l, p);
+                break;
+            }
         }
     }
     let estimate = if fine.status == TimingStatus::Ok && grid.len() > 3 {
@@ -547,6 +557,7 @@ pub fn retime_path(
         t_final,
         error_estimate: estimate,
         margin,
+        tip_margin: tight.rbar < limits.rbar,
         refinements: 1,
     })
 }

@@ -216,10 +216,11 @@ impl Stage {
     /// bounds it, or `None` when it is unbounded. Closed form (see the
     /// module's docs). `(0, 0)` must be in the set.
     pub fn max_x(&self) -> Option<(f64, Constraint)> {
-        let (hi, tag) = self.max_x_polygon()?;
+        let polygon = self.max_x_polygon();
         if self.cones.is_empty() {
-            return Some((hi, tag));
+            return polygon;
         }
+        let (hi, tag) = polygon.unwrap_or((f64::INFINITY, Constraint::Free));
         // Bisection on [0, top]: the cones bound x (|x| <= r |A| / |A x B|).
         let top = self
             .cones
@@ -227,8 +228,12 @@ impl Stage {
             .map(|c| c.r * c.a.norm() / c.a.cross(&c.b).norm())
             .fold(hi, f64::min);
         if self.interval(top).is_nonempty() {
-            let i = self.interval(top);
-            return Some((top, binding(i)));
+            let found = if top == hi {
+                tag
+            } else {
+                binding(self.interval(top))
+            };
+            return Some((top, found));
         }
         let (mut lo, mut up) = (0.0f64, top);
         for _ in 0..tolerances::STAGE_BISECTION {
