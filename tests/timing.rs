@@ -230,13 +230,13 @@ fn assert_samples_hold(chain: &Chain, r: &Retimed, limits: &TimingLimits, rate: 
     let report = traj.check_limits(chain);
     assert!(report.ok(), "{:?}", report.first_violation);
     let n = traj.dof();
-    for i in 0..traj.len() {
+    for (i, tip) in tips.iter().enumerate() {
         let fk = chain.fk(traj.q_at(i)).unwrap().translation.vector;
-        assert!((fk - tips[i].position).norm() < 1e-9, "sample {i}");
+        assert!((fk - tip.position).norm() < 1e-9, "sample {i}");
         // On the law's path: the tip's position is the law's at s.
-        let law = r.path.tip(tips[i].s);
-        assert!((law.x - tips[i].position).norm() < 1e-12);
-        assert!(tips[i].acceleration.norm() <= limits.rbar * (1.0 + 1e-9));
+        let law = r.path.tip(tip.s);
+        assert!((law.x - tip.position).norm() < 1e-12);
+        assert!(tip.acceleration.norm() <= limits.rbar * (1.0 + 1e-9));
     }
     // Differences of q and q' between consecutive samples equal the
     // integrals of q' and q'' over the interval (5-point Gauss-Legendre on
