@@ -63,6 +63,70 @@ fn plan_finds_the_detour_and_writes_tip_and_joint_columns() {
         assert!((last[1 + i] - g).abs() < 1e-9);
     }
     assert!((last[0] - report["T"].as_f64().unwrap()).abs() < 1e-12);
+    // Re-timed within the joint limits: every leg faster than its law,
+    // joint velocities and accelerations binding where the report says.
+    assert_eq!(report["timing"], "optimal");
+    let (t, t_law) = (
+        report["T"].as_f64().unwrap(),
+        report["T_law"].as_f64().unwrap(),
+    );
+    assert!(t < 0.8 * t_law, "{t} vs {t_law}");
+    for leg in report["legs"].as_array().unwrap() {
+        assert_eq!(leg["retimed"], true);
+        assert!(leg["T"].as_f64().unwrap() < leg["T_law"].as_f64().unwrap());
+        let binding = leg["binding"].as_array().unwrap();
+        assert!(binding.iter().any(|b| b["constraint"] == "joint_velocity"));
+        assert!(binding
+            .iter()
+            .any(|b| b["constraint"] == "joint_acceleration"));
+    }
+    // The tip's columns are the re-timed motion's: its velocity is the
+    // derivative of its position.
+    for w in rows.windows(3).step_by(7) {
+        let h = w[2][0] - w[0][0];
+        if (w[1][0] - w[0][0] - 0.5 * h).abs() < 1e-12 {
+            for k in 0..3 {
+                let v = (w[2][1 + k] - w[0][1 + k]) / h;
+                assert!((v - w[1][4 + k]).abs() < 2e-3, "{v} vs {}", w[1][4 + k]);
+            }
+        }
+    }
+    // With the law's timing: the law's T, legs not re-timed.
+    let law = dir.join("law.json");
+    let text = std::fs::read_to_string(root("examples/scenes/ur5e_plan.json"))
+        .unwrap()
+        .replace(
+            "\"rbar\": \"auto\",",
+            "\"rbar\": \"auto\", \"timing\": \"law\",",
+        )
+        .replace("../../robots", &root("robots"))
+        .replace(
+            "\"ur5e_table.json\"",
+            &format!("\"{}\"", root("examples/scenes/ur5e_table.json")),
+        );
+    std::fs::write(&law, text).unwrap();
+    let (code, out, err) = tangent(&["plan", law.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let report: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(report["timing"], "law");
+    assert_eq!(report["T"], report["T_law"]);
+    assert!(report["legs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|l| l["retimed"] == false));
+    assert!((report["T"].as_f64().unwrap() - t_law).abs() < 1e-3 * t_law);
+    // A timing that is neither is an error naming the field.
+    std::fs::write(
+        &law,
+        std::fs::read_to_string(&law)
+            .unwrap()
+            .replace("\"law\"", "\"fast\""),
+    )
+    .unwrap();
+    let (code, _, err) = tangent(&["plan", law.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("timing"), "{err}");
 }
 
 /// `"rbar_max"` caps the automatic bound and `"joint_accel"` replaces the

@@ -157,7 +157,7 @@ fn without_a_search_the_direct_collision_is_the_answer() {
 }
 
 #[test]
-fn a_goal_out_of_reach_is_unreachable_and_a_huge_fixed_rbar_breaks_the_limits() {
+fn a_goal_out_of_reach_is_unreachable_and_a_huge_fixed_rbar_breaks_the_law_s_limits() {
     let planner = ur5e_planner(Scene::empty());
     let mut far = MoveRequest::new(UR5E_Q0.to_vec(), Vector3::new(2.0, 0.0, 0.4));
     far.search.max_candidates = 5;
@@ -171,9 +171,16 @@ fn a_goal_out_of_reach_is_unreachable_and_a_huge_fixed_rbar_breaks_the_limits() 
     let start = planner.chain().fk(&UR5E_Q0).unwrap().translation.vector;
     let mut fast = MoveRequest::new(UR5E_Q0.to_vec(), start + Vector3::new(-0.25, 0.15, -0.1));
     fast.rbar = Rbar::Fixed(500.0);
+    fast.timing = tangent::timing::TimingMode::Law;
     let result = planner.plan(&fast).unwrap();
     assert_eq!(result.status, PlanStatus::Limits);
     assert!(result.limits.unwrap().first_violation.is_some());
+    // Re-timed along the same path, the move holds the limits.
+    fast.timing = tangent::timing::TimingMode::Optimal;
+    let result = planner.plan(&fast).unwrap();
+    assert_eq!(result.status, PlanStatus::Ok, "{:?}", result.reason);
+    let path = result.path.unwrap();
+    assert!(path.limits.ok() && path.legs[0].retimed.is_some());
 }
 
 #[test]
@@ -356,4 +363,91 @@ fn joint_acceleration_limits_and_a_cap_bind_the_automatic_bound() {
         request.rbar = Rbar::AtMost(cap);
         assert!(planner.plan(&request).is_err(), "{cap}");
     }
+}
+
+/// Re-timing keeps the path, so the collision result is the same: the
+/// direct move through the post touches it with the same link at the same
+/// point of the path under either timing, and a detour found by the search
+/// stays clear with the same clearance when its legs are re-timed.
+#[test]
+fn re_timing_leaves_the_collision_result_unchanged() {
+    use tangent::timing::TimingMode;
+    let robot = robot("ur5e");
+    let mut chain = robot.chain("base_link", "tool0").unwrap();
+    chain.set_acceleration_limits(&[40.0]).unwrap();
+    let srdf = Srdf::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/robots/ur5e/ur5e.srdf"
+    ))
+    .unwrap();
+    let planner = Planner::new(
+        robot,
+        chain,
+        Some(&srdf),
+        table_scene(),
+        &Default::default(),
+    )
+    .unwrap();
+    let mut request = MoveRequest::new(UR5E_Q0.to_vec(), Vector3::from(GOAL));
+    request.padding = 0.01;
+    request.search.enabled = false;
+    let run = |request: &MoveRequest, timing| {
+        let mut r = request.clone();
+        r.timing = timing;
+        planner.plan(&r).unwrap()
+    };
+    let (law, optimal) = (
+        run(&request, TimingMode::Law),
+        run(&request, TimingMode::Optimal),
+    );
+    assert_eq!(law.status, PlanStatus::Collision);
+    assert_eq!(optimal.status, PlanStatus::Collision);
+    let (pl, po) = (law.path.unwrap(), optimal.path.unwrap());
+    assert!(
+        po.t_final() < 0.9 * pl.t_final(),
+        "{} vs {}",
+        po.t_final(),
+        pl.t_final()
+    );
+    assert!(po.legs[0].retimed.is_some() && pl.legs[0].retimed.is_none());
+    let (cl, co) = (
+        pl.collision.first_contact.clone().unwrap(),
+        po.collision.first_contact.clone().unwrap(),
+    );
+    assert_eq!((&cl.link, cl.with.name()), (&co.link, co.with.name()));
+    // The same point of the path: s of each contact, within a sample's
+    // travel along s.
+    let s_law = cl.t / pl.t_final();
+    let r = po.legs[0].retimed.as_ref().unwrap();
+    let mut at = tangent::timing::TimedSample::new(6);
+    r.at(co.t, &mut at);
+    let ds = at.sd.max(1.0 / pl.t_final()) / request.rate_hz;
+    assert!((at.s - s_law).abs() <= 2.0 * ds, "s {} vs {s_law}", at.s);
+    // And the tip is at the same place there.
+    assert!((at.tip[0] - pl.legs[0].tip_at(cl.t)[0]).norm() < 0.02);
+    // The detour: the search runs on the law's timing either way, so the
+    // same via points; re-timed, the path is as clear, and the certified
+    // clearance intervals [lower_bound, min] of the two overlap.
+    request.search.enabled = true;
+    let (law, optimal) = (
+        run(&request, TimingMode::Law),
+        run(&request, TimingMode::Optimal),
+    );
+    assert_eq!(
+        (law.status, optimal.status),
+        (PlanStatus::Ok, PlanStatus::Ok)
+    );
+    let (pl, po) = (law.path.unwrap(), optimal.path.unwrap());
+    assert_eq!(pl.via(), po.via());
+    assert!(po.legs.iter().all(|l| l.retimed.is_some()));
+    assert!(po.t_final() < 0.8 * pl.t_final());
+    let (a, b) = (
+        pl.collision.clearance.unwrap(),
+        po.collision.clearance.unwrap(),
+    );
+    assert_eq!((&a.link, a.with.name()), (&b.link, b.with.name()));
+    assert!(
+        a.lower_bound.max(b.lower_bound) <= a.min.min(b.min),
+        "{a:?} {b:?}"
+    );
 }

@@ -6,6 +6,7 @@ use super::{CliError, EXIT_OK, EXIT_RECORD_ERRORS};
 use crate::collision::{Clearance, Contact, PathReport};
 use crate::format::plan::PlanFile;
 use crate::planner::{PlanResult, PlanStatus};
+use crate::timing::TimingMode;
 use serde_json::{json, Value};
 use std::io::Write;
 use std::path::Path;
@@ -33,8 +34,9 @@ pub(super) fn collision_json(r: &PathReport) -> Value {
 }
 
 /// The report of a plan.
-fn report(result: &PlanResult, csv: Option<&Path>, elapsed_ms: f64) -> Value {
+fn report(result: &PlanResult, timing: TimingMode, csv: Option<&Path>, elapsed_ms: f64) -> Value {
     let path = result.path.as_ref();
+    let names: Vec<String> = path.map_or(Vec::new(), |p| p.trajectory.joint_names.clone());
     let collision = result.collision.as_ref();
     let first_contact = result
         .direct_collision
@@ -49,8 +51,15 @@ fn report(result: &PlanResult, csv: Option<&Path>, elapsed_ms: f64) -> Value {
         "rbar": path.map(|p| p.legs.iter().map(|l| l.rbar).fold(0.0, f64::max)),
         "method": result.method.name(),
         "via": path.map_or(Vec::new(), |p| p.via().iter().map(|v| v.as_slice().to_vec()).collect::<Vec<_>>()),
+        "timing": timing.name(),
+        "T_law": path.map(|p| p.legs.iter().map(|l| l.plan.t_final()).sum::<f64>()),
         "legs": path.map_or(Vec::new(), |p| p.legs.iter().map(|l| json!({
-            "goal": l.goal.as_slice(), "T": l.plan.t_final(), "rbar": l.rbar,
+            "goal": l.goal.as_slice(), "T": l.t_final(), "T_law": l.plan.t_final(), "rbar": l.rbar,
+            "retimed": l.retimed.is_some(),
+            "binding": l.retimed.as_ref().map(|r| r.bindings().iter().map(|b| json!({
+                "constraint": b.constraint.kind(), "joint": b.constraint.joint().map(|j| names[j].clone()),
+                "s": b.s, "t": b.t,
+            })).collect::<Vec<_>>()),
         })).collect::<Vec<_>>()),
         "clearance": collision.and_then(|c| c.clearance.as_ref()).map(clearance_json),
         "first_contact": first_contact,
@@ -108,7 +117,12 @@ pub(super) fn run(file: &Path, out: Option<&Path>) -> Result<u8, CliError> {
         }
         _ => None,
     };
-    let value = report(&result, written, clock.elapsed().as_secs_f64() * 1e3);
+    let value = report(
+        &result,
+        plan.request.timing,
+        written,
+        clock.elapsed().as_secs_f64() * 1e3,
+    );
     let mut w = std::io::stdout().lock();
     serde_json::to_writer_pretty(&mut w, &value).map_err(std::io::Error::from)?;
     writeln!(w)?;

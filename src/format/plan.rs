@@ -21,8 +21,11 @@
 //! `"skip"`: drop a collision element whose mesh is not found, with a
 //! warning), `mesh_mode` (`"convex_hull"` or `"trimesh"`), `joint_accel`
 //! (rad/s^2: one number for every joint or one per joint, replacing the
-//! URDF's acceleration limits) and `rbar_max` (with `"rbar": "auto"`: the
-//! largest bound chosen, m/s^2). Unknown fields are errors.
+//! URDF's acceleration limits), `rbar_max` (with `"rbar": "auto"`: the
+//! largest bound chosen, m/s^2, and the tip's bound when re-timing) and
+//! `timing` (`"optimal"`, the default: each leg re-timed along its path
+//! within the joint limits; `"law"`: the bilinear tangent law's own).
+//! Unknown fields are errors.
 
 use super::scene::{finite_numbers, obstacles_from_value, unit_quaternion};
 use super::FileError;
@@ -30,6 +33,7 @@ use crate::collision::{MeshMode, ModelOptions, Scene, Srdf};
 use crate::planner::{MoveRequest, Planner, Rbar, SearchOptions};
 use crate::robot::motion::Orientation;
 use crate::robot::{LoadOptions, MissingMeshes, Robot};
+use crate::timing::TimingMode;
 use nalgebra::Vector3;
 use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
@@ -79,6 +83,7 @@ const FIELDS: &[&str] = &[
     "mesh_mode",
     "joint_accel",
     "rbar_max",
+    "timing",
 ];
 
 impl PlanFile {
@@ -204,6 +209,17 @@ impl PlanFile {
             Some(Value::Number(_)) => Some(vec![p.positive("joint_accel")?]),
             Some(_) => Some(p.numbers("joint_accel", None)?),
         };
+        let timing = if p.obj.contains_key("timing") {
+            let t = p.string("timing")?;
+            TimingMode::parse(&t).ok_or_else(|| {
+                p.bad(
+                    "timing",
+                    format!("expected \"law\" or \"optimal\", got {t:?}"),
+                )
+            })?
+        } else {
+            TimingMode::Optimal
+        };
         let rate_hz = if p.obj.contains_key("rate_hz") {
             p.positive("rate_hz")?
         } else {
@@ -254,6 +270,7 @@ impl PlanFile {
                 goal: position,
                 orientation,
                 rbar,
+                timing,
                 rate_hz,
                 padding,
                 search,

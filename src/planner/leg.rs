@@ -20,6 +20,7 @@ use crate::robot::motion::{
 use crate::robot::rbar::{max_rbar, RbarOptions};
 use crate::robot::Chain;
 use crate::solver::Solution;
+use crate::timing::{retime, RetimeOptions, Retimed, TimingError, TimingLimits};
 use crate::tolerances;
 use nalgebra::Vector3;
 
@@ -65,6 +66,68 @@ pub struct Leg {
     pub limits: LimitReport,
     /// The limit that binds just above `rbar` (auto only).
     pub binding: Option<Violation>,
+    /// How the tip's orientation moves over the leg.
+    pub orientation: Orientation,
+    /// The re-timing whose samples `trajectory` holds, when the leg was
+    /// re-timed ([`retime_leg`]); `None`: the law's own timing.
+    pub retimed: Option<Box<Retimed>>,
+}
+
+impl Leg {
+    /// The leg's duration as sampled (the re-timed `T` when re-timed).
+    pub fn t_final(&self) -> f64 {
+        self.trajectory.times.last().copied().unwrap_or(0.0)
+    }
+
+    /// The tip (position in the base frame, velocity, acceleration) at the
+    /// leg's time `t`.
+    pub fn tip_at(&self, t: f64) -> [Vector3<f64>; 3] {
+        match &self.retimed {
+            Some(r) => r.tip_at(t),
+            None => {
+                let s = self.plan.state(t);
+                [self.goal + s.position, s.velocity, s.acceleration]
+            }
+        }
+    }
+}
+
+/// Re-times `leg` along its path within the chain's limits and the tip
+/// bound `tip_bound`, sampled at `rate_hz`. The leg takes the re-timed
+/// samples when they are faster than the law's, or when the law breaks a
+/// limit and they do not; otherwise it keeps the law, the fastest timing
+/// of its own path when it is within the limits. Returns the re-timing
+/// (`None` for a leg that does not move).
+pub fn retime_leg(
+    chain: &Chain,
+    leg: &mut Leg,
+    tip_bound: f64,
+    rate_hz: f64,
+) -> Result<Option<Retimed>, TimingError> {
+    if !(leg.plan.t_final() > 0.0) {
+        return Ok(None);
+    }
+    let q0 = leg.trajectory.q_at(0).to_vec();
+    let limits = TimingLimits::from_chain(chain, tip_bound);
+    let r = retime(
+        chain,
+        &leg.plan,
+        &leg.goal,
+        &q0,
+        leg.orientation,
+        &limits,
+        &RetimeOptions::default(),
+    )?;
+    if let Some((traj, _)) = r.sample(rate_hz) {
+        let report = traj.check_limits(chain);
+        let faster = r.t_final < leg.plan.t_final();
+        if report.ok() && (faster || !leg.limits.ok()) {
+            leg.trajectory = traj;
+            leg.limits = report;
+            leg.retimed = Some(Box::new(r.clone()));
+        }
+    }
+    Ok(Some(r))
 }
 
 /// The outcome of [`plan_leg`].
@@ -150,6 +213,8 @@ pub fn plan_leg(
             trajectory,
             limits,
             binding,
+            orientation,
+            retimed: None,
         }))
     };
     let defaults = RbarOptions {

@@ -42,6 +42,7 @@ use crate::error::RobotError;
 use crate::robot::motion::{JointTrajectory, LimitReport, Orientation, Violation};
 use crate::robot::rbar::RbarOptions;
 use crate::robot::{Chain, Robot};
+use crate::timing::{TimingError, TimingMode};
 use nalgebra::Vector3;
 use thiserror::Error;
 
@@ -55,6 +56,9 @@ pub enum PlannerError {
     /// The collision layer rejected the input.
     #[error(transparent)]
     Collision(#[from] CollisionError),
+    /// The re-timing rejected its input.
+    #[error(transparent)]
+    Timing(#[from] TimingError),
     /// A request field is out of range.
     #[error("{field} is invalid: {message}")]
     InvalidRequest {
@@ -71,6 +75,7 @@ impl PlannerError {
         match self {
             PlannerError::Robot(e) => e.kind(),
             PlannerError::Collision(e) => e.kind(),
+            PlannerError::Timing(_) => "invalid_timing",
             PlannerError::InvalidRequest { .. } => "invalid_request",
         }
     }
@@ -89,6 +94,10 @@ pub struct MoveRequest {
     pub orientation: Orientation,
     /// The acceleration bound.
     pub rbar: Rbar,
+    /// The law's timing, or the fastest along its path within the joint
+    /// limits and the tip bound (the fixed `rbar`, or the automatic one's
+    /// cap).
+    pub timing: TimingMode,
     /// Output sample rate (Hz).
     pub rate_hz: f64,
     /// Clearance below which anything is a contact (m).
@@ -107,6 +116,7 @@ impl MoveRequest {
             goal,
             orientation: Orientation::Hold,
             rbar: Rbar::Auto,
+            timing: TimingMode::Optimal,
             rate_hz: 1000.0,
             padding: 0.0,
             search: SearchOptions::default(),
@@ -351,6 +361,7 @@ impl Planner {
             limits: None,
             collision: None,
         };
+        let mut law_direct = None;
         let direct_contact = match direct {
             LegOutcome::NoFeasibleRbar(why) => {
                 result.status = PlanStatus::Limits;
@@ -366,7 +377,18 @@ impl Planner {
             }
             LegOutcome::Planned(leg) => {
                 result.binding = leg.binding.clone();
-                let path = self.join(vec![*leg], request.padding)?;
+                // The search starts from the law's direct path whatever the
+                // timing, so that it finds the same detour.
+                let mut timed = (*leg).clone();
+                self.retime_leg(&mut timed, request)?;
+                let path = if timed.retimed.is_some() {
+                    if request.search.enabled {
+                        law_direct = Some(self.join(vec![*leg], request.padding)?);
+                    }
+                    self.join(vec![timed], request.padding)?
+                } else {
+                    self.join(vec![*leg], request.padding)?
+                };
                 let ok = path.ok();
                 let limits_ok = path.limits.ok();
                 let collision = path.collision.clone();
@@ -408,12 +430,28 @@ impl Planner {
         let (found, report) = search::search(
             self,
             request,
-            direct_contact.as_ref(),
-            result.path.as_ref(),
+            law_direct
+                .as_ref()
+                .map(|p| &p.collision)
+                .or(direct_contact.as_ref()),
+            law_direct.as_ref().or(result.path.as_ref()),
             progress,
         )?;
         result.search = Some(report);
         result.direct_collision = direct_contact;
+        // The search ranks candidates by the law's timing, which holds the
+        // limits at the automatic bound; the found path is re-timed at the
+        // end (re-timing keeps the path, and so the collision result).
+        let found = match found {
+            Some(path) if request.timing == TimingMode::Optimal => {
+                let mut legs = path.legs;
+                for leg in &mut legs {
+                    self.retime_leg(leg, request)?;
+                }
+                Some(self.join(legs, request.padding)?)
+            }
+            other => other,
+        };
         if let Some(path) = found {
             result.status = PlanStatus::Ok;
             result.method = Method::Via;
@@ -426,6 +464,18 @@ impl Planner {
             r.push_str("; no collision-free detour found within the search budget");
         }
         Ok(result)
+    }
+
+    /// Re-times `leg` when the request asks for the optimal timing.
+    fn retime_leg(&self, leg: &mut Leg, request: &MoveRequest) -> Result<(), PlannerError> {
+        if request.timing == TimingMode::Optimal {
+            let tip_bound = match request.rbar {
+                Rbar::Fixed(r) => r,
+                auto => auto.cap().unwrap_or(f64::INFINITY),
+            };
+            leg::retime_leg(&self.chain, leg, tip_bound, request.rate_hz)?;
+        }
+        Ok(())
     }
 
     /// Joins legs into one path (times from 0, the joints between legs at
@@ -450,12 +500,12 @@ impl Planner {
             let skip = usize::from(k > 0); // the join sample is the last one of the leg before
             for i in skip..t.len() {
                 let local = t.times[i];
-                let s = leg.plan.state(local);
+                let [position, velocity, acceleration] = leg.tip_at(local);
                 tip.push(TipSample {
                     t: offset + local,
-                    position: leg.goal + s.position,
-                    velocity: s.velocity,
-                    acceleration: s.acceleration,
+                    position,
+                    velocity,
+                    acceleration,
                 });
                 trajectory.times.push(offset + local);
             }

@@ -14,8 +14,9 @@
 //! last bit on the forward pass's interval test. [`Stage::max_x_conic`]
 //! hands the same set to Clarabel as a two-variable SOCP: the reference the
 //! tests hold the closed form to, and an option of the re-timing. The
-//! closed form is about 50 times faster on a UR5e stage (the benchmark
-//! `timing`), which is why it is the default.
+//! closed form is why it is the default: on a stage of six joints at both
+//! ends (the benchmark `timing`) it takes 0.45 us without cones and 5 us
+//! with two (bisection), against 130 us for Clarabel.
 
 use crate::tolerances;
 use nalgebra::Vector3;
