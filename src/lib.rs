@@ -14,7 +14,8 @@
 //! [`robot`] is the manipulator side: URDF models, kinematics, inverse
 //! kinematics, the tip's workspace, Cartesian plans turned into joint
 //! trajectories with limit checks, and the largest `rbar` within the joint
-//! limits.
+//! limits. [`timing`] re-times a plan's path within the joint limits
+//! (reachability analysis, the tip bound as a cone).
 //!
 //! ```
 //! use nalgebra::Vector3;

@@ -71,6 +71,12 @@ fn plan_finds_the_detour_and_writes_tip_and_joint_columns() {
         report["T_law"].as_f64().unwrap(),
     );
     assert!(t < 0.8 * t_law, "{t} vs {t_law}");
+    // The README's figures.
+    assert!(
+        (t - 0.5256).abs() < 5e-5 && (t_law - 0.7513).abs() < 5e-5,
+        "{t} {t_law}"
+    );
+    assert_eq!(report["samples"], 528);
     for leg in report["legs"].as_array().unwrap() {
         assert_eq!(leg["retimed"], true);
         assert!(leg["T"].as_f64().unwrap() < leg["T_law"].as_f64().unwrap());

@@ -219,8 +219,24 @@ fn with_the_tip_bound_inactive_it_matches_toppra() {
             Constraint::JointAcceleration(0)
         ]
     );
-    // The law at its largest feasible bound is 20% slower.
-    assert!(r.t_final < 0.85 * plan.t_final());
+    // The README's figures: the law at its largest feasible bound takes
+    // 0.2313 s, the re-timed path 0.1930 s (16.6% less), on the automatic
+    // grid of 500 stages.
+    assert!((plan.t_final() - 0.2313).abs() < 5e-5);
+    assert!((r.t_final - 0.1930).abs() < 5e-5, "{}", r.t_final);
+    assert!((1.0 - r.t_final / plan.t_final() - 0.166).abs() < 5e-4);
+    assert_eq!(r.stages(), 500);
+    assert!(r.error_estimate < 3e-6);
+    let b = r.bindings();
+    assert!(
+        (b[0].s[1] - 0.42).abs() < 5e-3 && (b[1].s[1] - 0.59).abs() < 5e-3,
+        "{b:?}"
+    );
+    for (i, run) in runs.iter().enumerate() {
+        let t = run["duration"].as_f64().unwrap();
+        let want = [0.004, 0.001, 0.0003][i % 3];
+        assert!((1.0 - r.t_final / t).abs() < want, "{run}");
+    }
 }
 
 /// Samples at `rate`: every limit held, consistent derivatives, the tip on
@@ -344,15 +360,14 @@ fn the_check_sees_a_timing_beyond_the_limits() {
     // little: the margin is what holds them.
     let bare = RetimeOptions {
         margin: 0.0,
-        stages: Some(200),
+        stages: Some(1000),
         ..RetimeOptions::default()
     };
     let r = retimed(&chain, &plan, &goal, &limits, &bare);
     let c = r.check(Some(&chain), &limits, 16);
-    assert!(
-        c.joint_velocity.0 > 1.0 + 1e-7 && c.joint_velocity.0 < 1.0 + 1e-3,
-        "{c:?}"
-    );
+    // The README's figure: 2.4e-6 on 1000 stages.
+    let over = c.joint_velocity.0 - 1.0;
+    assert!((2.3e-6..2.5e-6).contains(&over), "{c:?}");
 }
 
 #[test]
