@@ -421,10 +421,14 @@ fn re_timing_leaves_the_collision_result_unchanged() {
     let r = po.legs[0].retimed.as_ref().unwrap();
     let mut at = tangent::timing::TimedSample::new(6);
     r.at(co.t, &mut at);
-    let ds = at.sd.max(1.0 / pl.t_final()) / request.rate_hz;
-    assert!((at.s - s_law).abs() <= 2.0 * ds, "s {} vs {s_law}", at.s);
+    let ds = at.tip.sd.max(1.0 / pl.t_final()) / request.rate_hz;
+    assert!(
+        (at.tip.s - s_law).abs() <= 2.0 * ds,
+        "s {} vs {s_law}",
+        at.tip.s
+    );
     // And the tip is at the same place there.
-    assert!((at.tip[0] - pl.legs[0].tip_at(cl.t)[0]).norm() < 0.02);
+    assert!((at.tip.position - pl.legs[0].tip_at(cl.t)[0]).norm() < 0.02);
     // The detour: the search runs on the law's timing either way, so the
     // same via points; re-timed, the path is as clear, and the certified
     // clearance intervals [lower_bound, min] of the two overlap.

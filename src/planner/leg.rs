@@ -83,7 +83,10 @@ impl Leg {
     /// leg's time `t`.
     pub fn tip_at(&self, t: f64) -> [Vector3<f64>; 3] {
         match &self.retimed {
-            Some(r) => r.tip_at(t),
+            Some(r) => {
+                let tip = r.tip_at(t);
+                [tip.position, tip.velocity, tip.acceleration]
+            }
             None => {
                 let s = self.plan.state(t);
                 [self.goal + s.position, s.velocity, s.acceleration]

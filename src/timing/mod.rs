@@ -31,6 +31,28 @@
 //! [`RetimeOptions::margin`] for the motion between grid points, which the
 //! grid does not see; [`Retimed::check`] measures the result on a dense
 //! sampling against the untightened limits.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use tangent::robot::{Orientation, Robot};
+//! use tangent::timing::{retime, RetimeOptions, TimingLimits};
+//! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/ur5e/ur5e.urdf");
+//! let mut chain = Robot::from_file(urdf)?.chain("base_link", "tool0")?;
+//! chain.set_acceleration_limits(&[40.0])?; // UR publishes none
+//! let q0 = [0.3, -1.6, 1.8, -1.8, -1.57, 0.0];
+//! let goal = Vector3::new(0.3, 0.4, 0.4);
+//! let start = chain.fk(&q0)?.translation.vector;
+//! let plan = tangent::solve(&(start - goal), &Vector3::zeros(), 13.09)?;
+//! let limits = TimingLimits::from_chain(&chain, f64::INFINITY); // no tip bound
+//! let r = retime(&chain, &plan, &goal, &q0, Orientation::Hold, &limits, &RetimeOptions::default())?;
+//! let (traj, tips) = r.sample(1000.0).unwrap(); // q, q', q'' and the tip at 1 kHz
+//! assert!(traj.check_limits(&chain).ok());
+//! assert!(r.t_final < 0.84 * plan.t_final()); // 0.1930 s against the law's 0.2313 s
+//! assert!((tips.last().unwrap().position - goal).norm() < 1e-12);
+//! let kinds: Vec<&str> = r.bindings().iter().map(|b| b.constraint.kind()).collect();
+//! assert_eq!(kinds, ["joint_acceleration", "joint_velocity", "joint_acceleration"]);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod path;
 pub mod stage;
@@ -293,22 +315,16 @@ pub struct Retimed {
 /// The re-timed motion at one instant (caller-owned joint buffers).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimedSample {
-    /// Time (s).
-    pub t: f64,
-    /// Path parameter.
-    pub s: f64,
-    /// `s'`.
-    pub sd: f64,
+    /// The time, the path parameter and its rate, and the tip.
+    pub tip: TipState,
     /// `s''`.
     pub sdd: f64,
-    /// Joint positions, velocities and accelerations.
+    /// Joint positions.
     pub q: Vec<f64>,
     /// Joint velocities.
     pub qd: Vec<f64>,
     /// Joint accelerations.
     pub qdd: Vec<f64>,
-    /// Tip position, velocity and acceleration (base frame).
-    pub tip: [Vector3<f64>; 3],
     point: PathPoint,
 }
 
@@ -316,14 +332,18 @@ impl TimedSample {
     /// Buffers for `dof` joints.
     pub fn new(dof: usize) -> TimedSample {
         TimedSample {
-            t: 0.0,
-            s: 0.0,
-            sd: 0.0,
+            tip: TipState {
+                t: 0.0,
+                s: 0.0,
+                sd: 0.0,
+                position: Vector3::zeros(),
+                velocity: Vector3::zeros(),
+                acceleration: Vector3::zeros(),
+            },
             sdd: 0.0,
             q: vec![0.0; dof],
             qd: vec![0.0; dof],
             qdd: vec![0.0; dof],
-            tip: [Vector3::zeros(); 3],
             point: PathPoint::new(dof),
         }
     }
@@ -664,9 +684,6 @@ impl Retimed {
         let v0 = self.x[i].sqrt();
         let s = (s0 + tau * (v0 + 0.5 * u * tau)).clamp(s0, s1);
         let sd = (v0 + u * tau).max(0.0);
-        out.t = t;
-        out.s = s;
-        out.sd = sd;
         out.sdd = u;
         // The knot interval holding s, within the grid's stage.
         let mut k = k0;
@@ -681,11 +698,18 @@ impl Retimed {
             out.qdd[j] = p.qs[j] * u + p.qss[j] * sd * sd;
         }
         let tip = self.path.tip_in(k, s);
-        out.tip = [tip.x, tip.xs * sd, tip.xs * u + tip.xss * (sd * sd)];
+        out.tip = TipState {
+            t,
+            s,
+            sd,
+            position: tip.x,
+            velocity: tip.xs * sd,
+            acceleration: tip.xs * u + tip.xss * (sd * sd),
+        };
     }
 
-    /// The tip's position, velocity and acceleration at time `t`.
-    pub fn tip_at(&self, t: f64) -> [Vector3<f64>; 3] {
+    /// The tip at time `t` (clamped to `[0, T]`).
+    pub fn tip_at(&self, t: f64) -> TipState {
         let mut out = TimedSample::new(self.path.dof());
         self.at(t, &mut out);
         out.tip
@@ -733,14 +757,7 @@ impl Retimed {
             traj.q.extend_from_slice(&out.q);
             traj.qd.extend_from_slice(&out.qd);
             traj.qdd.extend_from_slice(&out.qdd);
-            tips.push(TipState {
-                t,
-                s: out.s,
-                sd: out.sd,
-                position: out.tip[0],
-                velocity: out.tip[1],
-                acceleration: out.tip[2],
-            });
+            tips.push(out.tip);
         }
         Some((traj, tips))
     }
@@ -775,7 +792,7 @@ impl Retimed {
                         c.joint_acceleration = (ra, j, t);
                     }
                 }
-                let rt = out.tip[2].norm() / limits.rbar;
+                let rt = out.tip.acceleration.norm() / limits.rbar;
                 if rt > c.tip_acceleration.0 {
                     c.tip_acceleration = (rt, t);
                 }
@@ -783,7 +800,7 @@ impl Retimed {
                     c.path_error = match chain.fk(&out.q) {
                         Ok(pose) => c
                             .path_error
-                            .max((pose.translation.vector - out.tip[0]).norm()),
+                            .max((pose.translation.vector - out.tip.position).norm()),
                         Err(_) => f64::INFINITY,
                     };
                 }
