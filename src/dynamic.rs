@@ -46,6 +46,19 @@ impl AnySolution {
         })
     }
 
+    /// [`AnySolution::state`] into `n`-long buffers (any of them shorter
+    /// is left alone); allocates nothing.
+    pub fn state_into(&self, t: f64, out: [&mut [f64]; 3]) {
+        each!(self, s => {
+            let st = s.state(t);
+            for (dst, src) in out.into_iter().zip([st.position, st.velocity, st.acceleration]) {
+                if let Some(d) = dst.get_mut(..src.len()) {
+                    d.copy_from_slice(src.as_slice());
+                }
+            }
+        })
+    }
+
     /// The case that produced the solution.
     pub fn case(&self) -> Case {
         each!(self, s => s.case)

@@ -33,11 +33,14 @@
 //! ```
 
 pub mod bench;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod collision;
 pub mod constrained;
 pub mod dynamic;
 pub mod error;
+#[cfg(feature = "ffi")]
+pub mod ffi;
 pub mod format;
 pub mod plane;
 pub mod planner;

@@ -42,7 +42,7 @@ use crate::error::RobotError;
 use crate::robot::motion::{JointTrajectory, LimitReport, Orientation, Violation};
 use crate::robot::rbar::RbarOptions;
 use crate::robot::{Chain, Robot};
-use crate::timing::{TimingError, TimingMode};
+use crate::timing::{TimedSample, TimingError, TimingMode};
 use nalgebra::Vector3;
 use thiserror::Error;
 
@@ -185,6 +185,37 @@ pub struct TipSample {
     pub acceleration: Vector3<f64>,
 }
 
+/// One instant of a [`PlannedPath`] ([`PlannedPath::at`]), in reusable
+/// buffers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathSample {
+    /// Time (s).
+    pub t: f64,
+    /// The tip's position, velocity and acceleration (base frame).
+    pub tip: [Vector3<f64>; 3],
+    /// Joint positions.
+    pub q: Vec<f64>,
+    /// Joint velocities.
+    pub qd: Vec<f64>,
+    /// Joint accelerations.
+    pub qdd: Vec<f64>,
+    timed: TimedSample,
+}
+
+impl PathSample {
+    /// Buffers for `dof` joints.
+    pub fn new(dof: usize) -> PathSample {
+        PathSample {
+            t: 0.0,
+            tip: [Vector3::zeros(); 3],
+            q: vec![0.0; dof],
+            qd: vec![0.0; dof],
+            qdd: vec![0.0; dof],
+            timed: TimedSample::new(dof),
+        }
+    }
+}
+
 /// A planned path: its legs, joint trajectory and checks.
 #[derive(Debug, Clone)]
 pub struct PlannedPath {
@@ -213,6 +244,41 @@ impl PlannedPath {
             .iter()
             .map(|l| l.goal)
             .collect()
+    }
+
+    /// The path at time `t` (clamped to `[0, T]`) into `out`: the tip
+    /// exactly (the leg's law, or its re-timing), the joints exactly on a
+    /// re-timed leg and by quintic Hermite interpolation of the samples'
+    /// `q, q', q''` on a law leg. O(log n), allocates nothing; `out` must
+    /// have been made for this path's joint count ([`PathSample::new`]).
+    pub fn at(&self, t: f64, out: &mut PathSample) {
+        let t = t.clamp(0.0, self.t_final());
+        let mut start = 0.0;
+        let last = self.legs.len() - 1;
+        for (k, leg) in self.legs.iter().enumerate() {
+            let d = leg.t_final();
+            if t <= start + d || k == last {
+                let local = (t - start).clamp(0.0, d);
+                out.t = t;
+                match &leg.retimed {
+                    Some(r) => {
+                        r.at(local, &mut out.timed);
+                        let s = &out.timed;
+                        out.q.copy_from_slice(&s.q);
+                        out.qd.copy_from_slice(&s.qd);
+                        out.qdd.copy_from_slice(&s.qdd);
+                        out.tip = [s.tip.position, s.tip.velocity, s.tip.acceleration];
+                    }
+                    None => {
+                        leg.trajectory
+                            .at(local, &mut out.q, &mut out.qd, &mut out.qdd);
+                        out.tip = leg.tip_at(local);
+                    }
+                }
+                return;
+            }
+            start += d;
+        }
     }
 
     /// `true` when collision-free and within every limit.

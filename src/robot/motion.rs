@@ -221,6 +221,43 @@ impl JointTrajectory {
         }
     }
 
+    /// The joints at time `t` (clamped to the samples' span) into `q`,
+    /// `qd`, `qdd` (one value per joint each): quintic Hermite
+    /// interpolation from the position, velocity and acceleration of the
+    /// two samples around `t` (exact at the samples, error `O(h^6)` in `q`
+    /// between them). O(log n), allocates nothing; `false` (buffers
+    /// untouched) when a buffer is shorter than the joint count or there
+    /// are no samples.
+    pub fn at(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) -> bool {
+        let n = self.dof();
+        if self.times.is_empty() || q.len() < n || qd.len() < n || qdd.len() < n {
+            return false;
+        }
+        let last = self.times.len() - 1;
+        let k = (self.times.partition_point(|&v| v <= t).max(1) - 1).min(last.saturating_sub(1));
+        if last == 0 {
+            q[..n].copy_from_slice(self.q_at(0));
+            qd[..n].copy_from_slice(self.qd_at(0));
+            qdd[..n].copy_from_slice(self.qdd_at(0));
+            return true;
+        }
+        let h = self.times[k + 1] - self.times[k];
+        let tau = if h > 0.0 {
+            ((t - self.times[k]) / h).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        for j in 0..n {
+            let (a, b) = (k * n + j, (k + 1) * n + j);
+            let ends = [
+                [self.q[a], self.qd[a], self.qdd[a]],
+                [self.q[b], self.qd[b], self.qdd[b]],
+            ];
+            [q[j], qd[j], qdd[j]] = quintic(ends, h, tau);
+        }
+        true
+    }
+
     /// Writes the samples as CSV: `t,q_0..,qd_0..,qdd_0..` with a header.
     pub fn write_csv(&self, mut w: impl std::io::Write) -> std::io::Result<()> {
         let mut header = vec!["t".to_string()];
@@ -370,6 +407,30 @@ impl Resolver {
         }
         Some(())
     }
+}
+
+/// The quintic Hermite interpolant of `[value, first, second derivative]`
+/// at the two ends of an interval of length `h`, at `tau` in `[0, 1]`:
+/// value, first and second derivative there. `h = 0` gives the start.
+pub(crate) fn quintic(ends: [[f64; 3]; 2], h: f64, tau: f64) -> [f64; 3] {
+    let [[p0, v0, a0], [p1, v1, a1]] = ends;
+    if !(h > 0.0) {
+        return [p0, v0, a0];
+    }
+    let c0 = p0;
+    let c1 = h * v0;
+    let c2 = 0.5 * h * h * a0;
+    let p = p1 - c0 - c1 - c2;
+    let v = h * v1 - c1 - 2.0 * c2;
+    let a = h * h * a1 - 2.0 * c2;
+    let c3 = 10.0 * p - 4.0 * v + 0.5 * a;
+    let c4 = -15.0 * p + 7.0 * v - a;
+    let c5 = 6.0 * p - 3.0 * v + 0.5 * a;
+    [
+        c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5)))),
+        (c1 + tau * (2.0 * c2 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))) / h,
+        (2.0 * c2 + tau * (6.0 * c3 + tau * (12.0 * c4 + tau * 20.0 * c5))) / (h * h),
+    ]
 }
 
 /// Zeroes the rows a position task does not constrain.

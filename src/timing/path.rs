@@ -12,7 +12,7 @@
 //! [`follow`]: crate::robot::motion::follow
 
 use crate::error::RobotError;
-use crate::robot::motion::{follow_states, Orientation};
+use crate::robot::motion::{follow_states, quintic, Orientation};
 use crate::robot::Chain;
 use crate::solver::{Case, Solution, State};
 use nalgebra::Vector3;
@@ -256,20 +256,11 @@ impl JointPath {
         let tau = ((s - self.s[k]) / h).clamp(0.0, 1.0);
         let (i0, i1) = (k * self.dof, (k + 1) * self.dof);
         for j in 0..self.dof {
-            let c0 = self.q[i0 + j];
-            let c1 = h * self.qs[i0 + j];
-            let c2 = 0.5 * h * h * self.qss_right[i0 + j];
-            let p = self.q[i1 + j] - c0 - c1 - c2;
-            let v = h * self.qs[i1 + j] - c1 - 2.0 * c2;
-            let a = h * h * self.qss_left[i1 + j] - 2.0 * c2;
-            let c3 = 10.0 * p - 4.0 * v + 0.5 * a;
-            let c4 = -15.0 * p + 7.0 * v - a;
-            let c5 = 6.0 * p - 3.0 * v + 0.5 * a;
-            out.q[j] = c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))));
-            out.qs[j] =
-                (c1 + tau * (2.0 * c2 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))) / h;
-            out.qss[j] =
-                (2.0 * c2 + tau * (6.0 * c3 + tau * (12.0 * c4 + tau * 20.0 * c5))) / (h * h);
+            let ends = [
+                [self.q[i0 + j], self.qs[i0 + j], self.qss_right[i0 + j]],
+                [self.q[i1 + j], self.qs[i1 + j], self.qss_left[i1 + j]],
+            ];
+            [out.q[j], out.qs[j], out.qss[j]] = quintic(ends, h, tau);
         }
     }
 
