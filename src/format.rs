@@ -9,6 +9,7 @@
 //! input line's number (1-based, blank lines counted).
 
 pub mod plan;
+pub mod ros;
 pub mod scene;
 pub mod servo;
 

@@ -332,3 +332,141 @@ fn robot_srdf_writes_moveits_rules_and_move_checks_a_scene() {
     assert_eq!(code, 2);
     assert!(err.contains("--padding"), "{err}");
 }
+
+/// `--ros-json`: the same samples as the CSV, in the layout of ROS's
+/// trajectory_msgs/JointTrajectory.
+#[test]
+fn plan_writes_the_trajectory_as_a_ros_joint_trajectory() {
+    use tangent::format::ros::duration;
+    assert_eq!(duration(0.0), (0, 0));
+    assert_eq!(duration(0.001), (0, 1_000_000));
+    assert_eq!(duration(1.5), (1, 500_000_000));
+    assert_eq!(duration(2.9999999999), (3, 0));
+    let dir = scratch("ros");
+    let (csv, ros) = (dir.join("plan.csv"), dir.join("plan.json"));
+    let (code, out, err) = tangent(&[
+        "plan",
+        &root("examples/scenes/ur5e_plan.json"),
+        "--out",
+        csv.to_str().unwrap(),
+        "--ros-json",
+        ros.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let report: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(report["trajectory_ros_json"], ros.to_str().unwrap());
+    let msg: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&ros).unwrap()).unwrap();
+    assert_eq!(msg["header"]["frame_id"], "base_link");
+    let names: Vec<&str> = msg["joint_names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for (k, n) in names.iter().enumerate() {
+        assert_eq!(header[10 + k], format!("q:{n}"));
+    }
+    let points = msg["points"].as_array().unwrap();
+    assert_eq!(points.len() as u64, report["samples"].as_u64().unwrap());
+    let mut last_ns = -1i64;
+    for (p, line) in points.iter().zip(lines) {
+        let row: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        let tf = &p["time_from_start"];
+        let ns = tf["sec"].as_i64().unwrap() * 1_000_000_000 + tf["nanosec"].as_i64().unwrap();
+        assert!((ns as f64 - row[0] * 1e9).abs() <= 0.5 + 1e-6 * row[0] * 1e9 * 1e-9);
+        assert!(ns > last_ns, "times must increase");
+        last_ns = ns;
+        for (k, key) in ["positions", "velocities", "accelerations"]
+            .iter()
+            .enumerate()
+        {
+            let v: Vec<f64> = serde_json::from_value(p[*key].clone()).unwrap();
+            assert_eq!(&v[..], &row[10 + 6 * k..16 + 6 * k], "{key}");
+        }
+        assert_eq!(p["effort"].as_array().unwrap().len(), 0);
+    }
+}
+
+/// `tangent stream`: one JSON line per sample at uniform times, at the
+/// plan's own states, paced with `--realtime`; nothing streamed for a plan
+/// that is not ok; a reader that closes the pipe ends it with status 0.
+#[test]
+fn stream_writes_samples_as_json_lines() {
+    let plan = root("examples/scenes/ur5e_plan.json");
+    let (code, out, err) = tangent(&["stream", &plan, "--rate", "250"]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let file = tangent::format::plan::PlanFile::read(plan.as_ref()).unwrap();
+    let planner = file.planner().unwrap();
+    let path = planner.plan(&file.request).unwrap().path.unwrap();
+    let tf = path.t_final();
+    assert_eq!(lines.len(), (tf * 250.0).floor() as usize + 2);
+    let mut s = tangent::planner::PathSample::new(6);
+    for (k, l) in lines.iter().enumerate() {
+        let t = l["t"].as_f64().unwrap();
+        assert_eq!(
+            t,
+            if k + 1 == lines.len() {
+                tf
+            } else {
+                k as f64 / 250.0
+            }
+        );
+        path.at(t, &mut s);
+        let q: Vec<f64> = serde_json::from_value(l["q"].clone()).unwrap();
+        let x: Vec<f64> = serde_json::from_value(l["position"].clone()).unwrap();
+        assert_eq!(q, s.q);
+        assert_eq!(x, s.tip[0].as_slice());
+    }
+    let last = lines.last().unwrap();
+    let v: Vec<f64> = serde_json::from_value(last["velocity"].clone()).unwrap();
+    assert!(v.iter().all(|c| c.abs() < 1e-9));
+    // Paced: the last line comes no sooner than T after the first.
+    let clock = std::time::Instant::now();
+    let (code, out, _) = tangent(&["stream", &plan, "--rate", "50", "--realtime"]);
+    assert_eq!(code, 0);
+    assert!(clock.elapsed().as_secs_f64() >= tf);
+    assert_eq!(out.lines().count(), (tf * 50.0).floor() as usize + 2);
+    // Not ok: exit 1, one line, nothing on stdout.
+    let dir = scratch("stream");
+    let blocked = dir.join("blocked.json");
+    let text = std::fs::read_to_string(&plan)
+        .unwrap()
+        .replace("\"enabled\": true", "\"enabled\": false")
+        .replace("../../robots", &root("robots"))
+        .replace(
+            "\"ur5e_table.json\"",
+            &format!("\"{}\"", root("examples/scenes/ur5e_table.json")),
+        );
+    std::fs::write(&blocked, text).unwrap();
+    let (code, out, err) = tangent(&["stream", blocked.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(out.is_empty());
+    assert!(err.contains("collision"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    let (code, _, err) = tangent(&["stream", &plan, "--rate", "0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--rate"), "{err}");
+    // A reader that stops after one line.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tangent"))
+        .args(["stream", &plan, "--rate", "100000"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    {
+        use std::io::BufRead;
+        let mut reader = std::io::BufReader::new(child.stdout.take().unwrap());
+        let mut first = String::new();
+        reader.read_line(&mut first).unwrap();
+        assert!(first.starts_with("{\"t\":0.0"));
+    }
+    assert_eq!(child.wait().unwrap().code(), Some(0));
+}

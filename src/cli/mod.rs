@@ -164,6 +164,10 @@ pub enum Command {
         /// Write the joint trajectory here as CSV (t, q, qd, qdd per joint).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Write the joint trajectory here as JSON in the layout of ROS's
+        /// trajectory_msgs/JointTrajectory.
+        #[arg(long)]
+        ros_json: Option<PathBuf>,
         /// Check the move against this scene file (JSON obstacles) and the
         /// robot itself; exit status 1 on a contact.
         #[arg(long)]
@@ -183,6 +187,24 @@ pub enum Command {
         /// Write the trajectory here as CSV (t, tip x..az, q, qd, qdd per joint).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Write the joint trajectory here as JSON in the layout of ROS's
+        /// trajectory_msgs/JointTrajectory.
+        #[arg(long)]
+        ros_json: Option<PathBuf>,
+    },
+    /// Plan a plan file and write its samples as JSON lines as they are
+    /// computed ({"t","position","velocity","acceleration","q","qd","qdd"}),
+    /// optionally paced to wall-clock time, for driving a servo loop or a
+    /// simulator. Exit status 1 (nothing streamed) when the plan is not ok.
+    Stream {
+        /// The plan file (JSON).
+        file: PathBuf,
+        /// Samples per second (default: the plan file's `rate_hz`).
+        #[arg(long)]
+        rate: Option<f64>,
+        /// Write each sample at its time from the start (wall clock).
+        #[arg(long)]
+        realtime: bool,
     },
     /// Time the solver on seeded random 3-D moves (w0, z0 uniform in [-1, 1]^3,
     /// rbar = 2, splitmix64) and print one JSON object.
@@ -443,6 +465,19 @@ pub(crate) fn check_writable(path: &std::path::Path) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Writes `traj` as a ROS `JointTrajectory` JSON file in frame `frame`.
+pub(crate) fn write_ros_json(
+    path: &std::path::Path,
+    traj: &crate::robot::JointTrajectory,
+    frame: &str,
+) -> Result<(), CliError> {
+    let value = crate::format::ros::joint_trajectory(traj, frame);
+    write_file(path, |w| {
+        serde_json::to_writer(&mut *w, &value).map_err(std::io::Error::from)?;
+        writeln!(w)
+    })
+}
+
 /// Writes a CSV file through `write`, buffered.
 pub(crate) fn write_file(
     path: &std::path::Path,
@@ -510,7 +545,16 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             seed,
             out.as_deref(),
         ),
-        Command::Plan { file, out } => plan::run(&file, out.as_deref()),
+        Command::Plan {
+            file,
+            out,
+            ros_json,
+        } => plan::run(&file, out.as_deref(), ros_json.as_deref()),
+        Command::Stream {
+            file,
+            rate,
+            realtime,
+        } => plan::stream(&file, rate, realtime),
         Command::Fk {
             chain,
             file,
@@ -550,6 +594,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             free_orientation,
             orientation,
             out,
+            ros_json,
             scene,
             padding,
         } => {
@@ -578,6 +623,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                 free: free_orientation,
                 orientation: orientation.as_deref(),
                 out: out.as_deref(),
+                ros_json: ros_json.as_deref(),
                 scene: scene.as_deref(),
                 padding,
             })

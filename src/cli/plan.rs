@@ -80,10 +80,10 @@ fn report(result: &PlanResult, timing: TimingMode, csv: Option<&Path>, elapsed_m
 /// `tangent plan`: reads the plan file, plans, writes the CSV and prints
 /// the report. Exit status 0 for a collision-free plan within the limits,
 /// 1 when none was found.
-pub(super) fn run(file: &Path, out: Option<&Path>) -> Result<u8, CliError> {
+pub(super) fn run(file: &Path, out: Option<&Path>, ros: Option<&Path>) -> Result<u8, CliError> {
     let clock = Instant::now();
     let plan = PlanFile::read(file)?;
-    if let Some(path) = out {
+    for path in [out, ros].into_iter().flatten() {
         super::check_writable(path)?;
     }
     let planner = plan.planner()?;
@@ -117,12 +117,20 @@ pub(super) fn run(file: &Path, out: Option<&Path>) -> Result<u8, CliError> {
         }
         _ => None,
     };
-    let value = report(
+    let ros_written = match (ros, result.path.as_ref()) {
+        (Some(path), Some(p)) => {
+            super::write_ros_json(path, &p.trajectory, planner.chain().base())?;
+            Some(path)
+        }
+        _ => None,
+    };
+    let mut value = report(
         &result,
         plan.request.timing,
         written,
         clock.elapsed().as_secs_f64() * 1e3,
     );
+    value["trajectory_ros_json"] = json!(ros_written.map(|p| p.display().to_string()));
     let mut w = std::io::stdout().lock();
     serde_json::to_writer_pretty(&mut w, &value).map_err(std::io::Error::from)?;
     writeln!(w)?;
@@ -131,4 +139,91 @@ pub(super) fn run(file: &Path, out: Option<&Path>) -> Result<u8, CliError> {
     } else {
         EXIT_RECORD_ERRORS
     })
+}
+
+/// `tangent stream`: plans the file's move and writes one JSON line per
+/// sample as it is computed (O(1) a sample, [`PlannedPath::at`]), paced
+/// to the wall clock with `realtime`. Exit status 1, with nothing written,
+/// when the plan is not ok; a reader that closes the stream ends it.
+///
+/// [`PlannedPath::at`]: crate::planner::PlannedPath::at
+pub(super) fn stream(file: &Path, rate: Option<f64>, realtime: bool) -> Result<u8, CliError> {
+    let plan = PlanFile::read(file)?;
+    let rate = rate.unwrap_or(plan.request.rate_hz);
+    if !(rate > 0.0 && rate.is_finite() && rate <= 1e6) {
+        return Err(CliError::Argument(format!(
+            "--rate must be in (0, 1e6] Hz, got {rate}"
+        )));
+    }
+    let planner = plan.planner()?;
+    super::robot::warn_about(&plan.robot, planner.robot());
+    let result = planner.plan(&plan.request)?;
+    let path = match (&result.path, result.status) {
+        (Some(p), PlanStatus::Ok) => p,
+        _ => {
+            return Err(CliError::Infeasible(format!(
+                "the plan is {}: {}",
+                result.status.name(),
+                result.reason.as_deref().unwrap_or("no path")
+            )))
+        }
+    };
+    let tf = path.t_final();
+    let count = (tf * rate).floor();
+    if !(count < 1e9) {
+        return Err(CliError::Argument(format!(
+            "{count} samples at {rate} Hz: lower --rate"
+        )));
+    }
+    let mut times: Vec<f64> = (0..=count as u64).map(|k| k as f64 / rate).collect();
+    if times.last().is_some_and(|&t| t < tf) {
+        times.push(tf);
+    }
+    let mut sample = crate::planner::PathSample::new(planner.chain().dof());
+    let stdout = std::io::stdout();
+    let mut w = std::io::BufWriter::new(stdout.lock());
+    let start = Instant::now();
+    let mut line = String::with_capacity(512);
+    for &t in &times {
+        path.at(t, &mut sample);
+        line.clear();
+        sample_json(&sample, &mut line);
+        if realtime {
+            let due = std::time::Duration::from_secs_f64(t);
+            if let Some(wait) = due.checked_sub(start.elapsed()) {
+                std::thread::sleep(wait);
+            }
+        }
+        let wrote =
+            w.write_all(line.as_bytes())
+                .and_then(|_| if realtime { w.flush() } else { Ok(()) });
+        match wrote {
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(EXIT_OK),
+            other => other?,
+        }
+    }
+    match w.flush() {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(EXIT_OK),
+        other => other.map(|_| EXIT_OK).map_err(CliError::from),
+    }
+}
+
+/// One sample as a JSON line (shortest round-trip numbers).
+fn sample_json(s: &crate::planner::PathSample, out: &mut String) {
+    use std::fmt::Write as _;
+    let list = |out: &mut String, key: &str, v: &mut dyn Iterator<Item = f64>| {
+        let _ = write!(out, ",\"{key}\":[");
+        for (i, x) in v.enumerate() {
+            let _ = write!(out, "{}{x:?}", if i > 0 { "," } else { "" });
+        }
+        out.push(']');
+    };
+    let _ = write!(out, "{{\"t\":{:?}", s.t);
+    list(out, "position", &mut s.tip[0].iter().copied());
+    list(out, "velocity", &mut s.tip[1].iter().copied());
+    list(out, "acceleration", &mut s.tip[2].iter().copied());
+    list(out, "q", &mut s.q.iter().copied());
+    list(out, "qd", &mut s.qd.iter().copied());
+    list(out, "qdd", &mut s.qdd.iter().copied());
+    out.push_str("}\n");
 }

@@ -307,6 +307,8 @@ pub struct MoveArgs<'a> {
     pub orientation: Option<&'a [f64]>,
     /// CSV output for the joint trajectory.
     pub out: Option<&'a Path>,
+    /// ROS `JointTrajectory` JSON output.
+    pub ros_json: Option<&'a Path>,
     /// Scene file to check the move against.
     pub scene: Option<&'a Path>,
     /// Contact padding (m) for the scene check.
@@ -355,7 +357,7 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
             a.rate
         )));
     }
-    if let Some(path) = a.out {
+    for path in [a.out, a.ros_json].into_iter().flatten() {
         super::check_writable(path)?;
     }
     let (robot, mut chain) = load_chain(a.urdf, a.base, a.tip, &a.load)?;
@@ -487,6 +489,9 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
     if let Some(path) = a.out {
         super::write_file(path, |w| traj.write_csv(w))?;
     }
+    if let Some(path) = a.ros_json {
+        super::write_ros_json(path, &traj, chain.base())?;
+    }
     let last = traj.len() - 1;
     let summary = json!({
         "robot": a.urdf.display().to_string(),
@@ -509,6 +514,7 @@ pub(super) fn run_move(a: &MoveArgs) -> Result<u8, CliError> {
         "limits": report_json(&report),
         "collision": collision.as_ref().map(super::plan::collision_json),
         "trajectory_csv": a.out.map(|p| p.display().to_string()),
+        "trajectory_ros_json": a.ros_json.map(|p| p.display().to_string()),
     });
     let mut w = std::io::stdout().lock();
     serde_json::to_writer_pretty(&mut w, &summary).map_err(std::io::Error::from)?;

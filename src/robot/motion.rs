@@ -412,6 +412,7 @@ impl Resolver {
 /// The quintic Hermite interpolant of `[value, first, second derivative]`
 /// at the two ends of an interval of length `h`, at `tau` in `[0, 1]`:
 /// value, first and second derivative there. `h = 0` gives the start.
+#[inline]
 pub(crate) fn quintic(ends: [[f64; 3]; 2], h: f64, tau: f64) -> [f64; 3] {
     let [[p0, v0, a0], [p1, v1, a1]] = ends;
     if !(h > 0.0) {

@@ -16,7 +16,7 @@ use tangent::timing::stage::{Constraint, Stage};
 use tangent::timing::{retime, retime_path, JointPath, RetimeOptions, TimingLimits};
 
 fn bench_timing(c: &mut Criterion) {
-    let (chain5, plan, goal, _) = ur5e_five_second_move();
+    let (chain5, plan, goal, law) = ur5e_five_second_move();
     let limits = TimingLimits::from_chain(&chain5, plan.law.rbar);
     let fixed = RetimeOptions {
         stages: Some(1000),
@@ -87,6 +87,28 @@ fn bench_timing(c: &mut Criterion) {
     });
     c.bench_function("timing/sample_5s_1khz", |b| {
         b.iter(|| black_box(&r).sample(1000.0).unwrap())
+    });
+    // One servo-rate sample, allocation-free: the law's tip state, the
+    // re-timed motion (tip and joints), and the law's joint trajectory
+    // between its samples (quintic Hermite).
+    let mut k = 0u64;
+    let mut next_t = move |tf: f64| {
+        k = k.wrapping_add(7919);
+        tf * ((k % 10_000) as f64 / 10_000.0)
+    };
+    c.bench_function("timing/tip_sample_law", |b| {
+        b.iter(|| plan.state(next_t(5.0)).position.x)
+    });
+    let mut sample = tangent::timing::TimedSample::new(6);
+    c.bench_function("timing/joint_sample_retimed", |b| {
+        b.iter(|| {
+            r.at(next_t(r.t_final), &mut sample);
+            sample.q[0]
+        })
+    });
+    let (mut q, mut qd, mut qdd) = ([0.0; 6], [0.0; 6], [0.0; 6]);
+    c.bench_function("timing/joint_sample_law_trajectory", |b| {
+        b.iter(|| law.at(next_t(5.0), &mut q, &mut qd, &mut qdd))
     });
 
     // The README move: joint 0's velocity and acceleration bind.
