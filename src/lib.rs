@@ -44,6 +44,8 @@ pub mod ffi;
 pub mod format;
 pub mod plane;
 pub mod planner;
+#[cfg(feature = "python")]
+pub mod python;
 pub mod rng;
 pub mod robot;
 pub(crate) mod scale;

@@ -168,17 +168,12 @@ pub(super) fn stream(file: &Path, rate: Option<f64>, realtime: bool) -> Result<u
             )))
         }
     };
-    let tf = path.t_final();
-    let count = (tf * rate).floor();
-    if !(count < 1e9) {
-        return Err(CliError::Argument(format!(
-            "{count} samples at {rate} Hz: lower --rate"
-        )));
-    }
-    let mut times: Vec<f64> = (0..=count as u64).map(|k| k as f64 / rate).collect();
-    if times.last().is_some_and(|&t| t < tf) {
-        times.push(tf);
-    }
+    let times = crate::planner::uniform_times(path.t_final(), rate).ok_or_else(|| {
+        CliError::Argument(format!(
+            "more than 1e9 samples at {rate} Hz over {} s: lower --rate",
+            path.t_final()
+        ))
+    })?;
     let mut sample = crate::planner::PathSample::new(planner.chain().dof());
     let stdout = std::io::stdout();
     let mut w = std::io::BufWriter::new(stdout.lock());

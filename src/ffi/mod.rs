@@ -15,7 +15,7 @@
 //! too small for a sample is [`TangentStatus::BufferTooSmall`], with the
 //! rows needed written to `rows`.
 
-use crate::format::plan::PlanFile;
+use crate::format::plan::{with_move, PlanFile};
 use crate::planner::{PathSample, PlanResult, PlanStatus, Planner, Rbar};
 use crate::robot::Orientation;
 use crate::timing::TimingMode;
@@ -387,11 +387,6 @@ pub unsafe extern "C" fn tangent_planner_free(planner: *mut TangentPlanner) -> T
     })
 }
 
-/// The move fields a JSON request may set (the rest are the planner's).
-const MOVE_FIELDS: [&str; 8] = [
-    "start", "goal", "rbar", "rbar_max", "timing", "rate_hz", "padding", "search",
-];
-
 /// Plans a move given as JSON (the move fields of a plan file: `start`,
 /// `goal`, `rbar`, `rbar_max`, `timing`, `rate_hz`, `padding`, `search`,
 /// each replacing the plan file's; null or `{}`: the plan file's move),
@@ -410,28 +405,14 @@ pub unsafe extern "C" fn tangent_plan_json(
     guard("tangent_plan_json", || {
         let p = live(planner, Kind::Planner, "planner")?;
         out_ptr(out, "out")?;
-        let mut value = p.plan.clone();
-        if !move_json.is_null() {
+        let value = if move_json.is_null() {
+            p.plan.clone()
+        } else {
             let text = string(move_json, "move_json")?;
             let m: serde_json::Value = serde_json::from_str(text)
                 .map_err(|e| Fail::input(format!("move_json: invalid JSON: {e}")))?;
-            let obj = m
-                .as_object()
-                .ok_or_else(|| Fail::input("move_json: expected a JSON object"))?;
-            let target = value.as_object_mut().expect("checked when made");
-            for (k, v) in obj {
-                if !MOVE_FIELDS.contains(&k.as_str()) {
-                    return Err(Fail::input(format!(
-                        "move_json: `{k}` is not a move field (one of {})",
-                        MOVE_FIELDS.join(", ")
-                    )));
-                }
-                target.insert(k.clone(), v.clone());
-            }
-            if obj.contains_key("rbar") && !obj.contains_key("rbar_max") {
-                target.remove("rbar_max");
-            }
-        }
+            with_move(&p.plan, &m).map_err(|e| Fail::input(format!("move_json: {e}")))?
+        };
         let file = PlanFile::from_value(&value, &p.path).map_err(Fail::input)?;
         *out = register(run_plan(&p.planner, &file.request)?, Kind::Plan);
         Ok(())
@@ -695,22 +676,11 @@ pub unsafe extern "C" fn tangent_plan_sample(
 
 /// Sample times every `1 / rate_hz` from 0, and `tf`.
 fn sample_times(tf: f64, rate_hz: f64) -> Result<Vec<f64>, Fail> {
-    if !(rate_hz > 0.0 && rate_hz.is_finite()) {
-        return Err(Fail::argument(format!(
-            "rate_hz must be positive and finite, got {rate_hz}"
-        )));
-    }
-    let n = (tf * rate_hz).floor();
-    if !(n < 1e9) {
-        return Err(Fail::argument(format!(
-            "{n} samples at {rate_hz} Hz over {tf} s: lower the rate"
-        )));
-    }
-    let mut times: Vec<f64> = (0..=n as usize).map(|k| k as f64 / rate_hz).collect();
-    if times.last().is_some_and(|&t| t < tf) {
-        times.push(tf);
-    }
-    Ok(times)
+    crate::planner::uniform_times(tf, rate_hz).ok_or_else(|| {
+        Fail::argument(format!(
+            "rate_hz must be positive and finite and give at most 1e9 samples over {tf} s, got {rate_hz}"
+        ))
+    })
 }
 
 /// Frees a plan (null: nothing).

@@ -86,6 +86,38 @@ const FIELDS: &[&str] = &[
     "timing",
 ];
 
+/// The fields of a plan file that describe the move (the rest describe
+/// the planner: robot, chain, SRDF, scene, loading, joint limits).
+pub const MOVE_FIELDS: [&str; 8] = [
+    "start", "goal", "rbar", "rbar_max", "timing", "rate_hz", "padding", "search",
+];
+
+/// The plan file `plan` with its move fields replaced by those of `m` (a
+/// JSON object of move fields only; a fixed `rbar` drops the file's
+/// `rbar_max`). `Err` names a field of `m` that is not a move field.
+pub fn with_move(plan: &Value, m: &Value) -> Result<Value, String> {
+    let obj = m
+        .as_object()
+        .ok_or_else(|| "the move must be a JSON object".to_string())?;
+    let mut out = plan.clone();
+    let target = out
+        .as_object_mut()
+        .ok_or_else(|| "the plan must be a JSON object".to_string())?;
+    for (k, v) in obj {
+        if !MOVE_FIELDS.contains(&k.as_str()) {
+            return Err(format!(
+                "`{k}` is not a move field (one of {})",
+                MOVE_FIELDS.join(", ")
+            ));
+        }
+        target.insert(k.clone(), v.clone());
+    }
+    if obj.contains_key("rbar") && !obj.contains_key("rbar_max") {
+        target.remove("rbar_max");
+    }
+    Ok(out)
+}
+
 impl PlanFile {
     /// Reads and checks a plan file (the robot is not loaded yet).
     pub fn read(path: &Path) -> Result<PlanFile, FileError> {

@@ -185,6 +185,24 @@ pub struct TipSample {
     pub acceleration: Vector3<f64>,
 }
 
+/// Times every `1 / rate_hz` s from 0 to `tf`, and `tf` itself when it is
+/// not on that grid; `None` for a rate that is not positive and finite or
+/// more than 1e9 samples.
+pub fn uniform_times(tf: f64, rate_hz: f64) -> Option<Vec<f64>> {
+    if !(rate_hz > 0.0 && rate_hz.is_finite() && tf >= 0.0) {
+        return None;
+    }
+    let n = (tf * rate_hz).floor();
+    if !(n < 1e9) {
+        return None;
+    }
+    let mut times: Vec<f64> = (0..=n as u64).map(|k| k as f64 / rate_hz).collect();
+    if times.last().is_some_and(|&t| t < tf) {
+        times.push(tf);
+    }
+    Some(times)
+}
+
 /// One instant of a [`PlannedPath`] ([`PlannedPath::at`]), in reusable
 /// buffers.
 #[derive(Debug, Clone, PartialEq)]
