@@ -470,3 +470,91 @@ fn stream_writes_samples_as_json_lines() {
     }
     assert_eq!(child.wait().unwrap().code(), Some(0));
 }
+
+/// `tangent plan --batch`: one report line per record, in order, ids
+/// echoed as given, a bad record an error record while the rest go on, the
+/// same answers on one worker as on all.
+#[test]
+fn plan_batch_answers_every_record_in_order() {
+    let dir = scratch("batch");
+    let batch = dir.join("batch.jsonl");
+    let mut text = std::fs::read_to_string(root("examples/scenes/batch.jsonl"))
+        .unwrap()
+        .replace("../../robots", &root("robots"));
+    for name in ["ur5e", "panda", "iiwa14"] {
+        let scene = format!("\"{name}_table.json\"");
+        text = text.replace(
+            &scene,
+            &format!(
+                "\"{}\"",
+                root(&format!("examples/scenes/{name}_table.json"))
+            ),
+        );
+    }
+    text.push_str("\n{\"id\": 1000000000000000000000000000123, \"robot\": 3}\nnot json\n");
+    std::fs::write(&batch, &text).unwrap();
+    let run = |threads: &str| {
+        let (code, out, err) = tangent(&[
+            "plan",
+            "--batch",
+            batch.to_str().unwrap(),
+            "--threads",
+            threads,
+        ]);
+        assert_eq!(code, 1, "{err}");
+        out
+    };
+    let out = run("2");
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 9);
+    let ids: Vec<String> = lines.iter().map(|l| l["id"].to_string()).collect();
+    assert_eq!(
+        ids[..4],
+        [
+            "\"ur5e-0\"",
+            "\"ur5e-1\"",
+            "\"ur5e-2\"",
+            "\"missing-robot\""
+        ]
+    );
+    for (k, l) in lines.iter().enumerate() {
+        let n = l["line"].as_u64().unwrap() as usize;
+        assert_eq!(n, if k < 7 { k + 1 } else { k + 2 }, "{l}");
+    }
+    assert_eq!(lines[0]["status"], "ok");
+    assert!((lines[0]["T"].as_f64().unwrap() - 0.5256).abs() < 5e-5);
+    assert_eq!(lines[3]["error"]["kind"], "invalid_plan");
+    assert!(lines[3]["error"]["message"]
+        .as_str()
+        .unwrap()
+        .contains("none.urdf"));
+    assert_eq!(lines[4]["status"], "collision");
+    assert_eq!(lines[7]["error"]["kind"], "invalid_plan");
+    assert!(out
+        .lines()
+        .nth(7)
+        .unwrap()
+        .starts_with("{\"id\":1000000000000000000000000000123,"));
+    assert_eq!(lines[8]["error"]["kind"], "invalid_json");
+    // One worker: the same answers (but the planning time).
+    let strip = |s: &str| -> Vec<serde_json::Value> {
+        s.lines()
+            .map(|l| {
+                let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+                if let Some(o) = v.as_object_mut() {
+                    o.remove("planning_ms");
+                    if let Some(s) = o.get_mut("search").and_then(|s| s.as_object_mut()) {
+                        s.remove("elapsed_ms");
+                    }
+                }
+                v
+            })
+            .collect()
+    };
+    assert_eq!(strip(&run("1")), strip(&out));
+    let (code, _, err) = tangent(&["plan", "--batch", batch.to_str().unwrap(), "--out", "x.csv"]);
+    assert_eq!(code, 2, "{err}");
+}

@@ -182,8 +182,17 @@ pub enum Command {
     /// JSON report; exit status 0 for a collision-free plan within the
     /// limits, 1 when none was found, 2 for bad input.
     Plan {
-        /// The plan file (JSON).
+        /// The plan file (JSON); with --batch, a file of plan files, one
+        /// JSON object a line (with an optional "id"), each answered by a
+        /// report line in order.
         file: PathBuf,
+        /// Plan every line of FILE on all cores (JSON lines in and out; a
+        /// bad line is an error record and the rest go on).
+        #[arg(long, conflicts_with_all = ["out", "ros_json"])]
+        batch: bool,
+        /// Worker threads with --batch (1 to 1024; default: all cores).
+        #[arg(long, requires = "batch")]
+        threads: Option<usize>,
         /// Write the trajectory here as CSV (t, tip x..az, q, qd, qdd per joint).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -547,8 +556,15 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         ),
         Command::Plan {
             file,
+            batch: true,
+            threads,
+            ..
+        } => plan::batch(&file, threads),
+        Command::Plan {
+            file,
             out,
             ros_json,
+            ..
         } => plan::run(&file, out.as_deref(), ros_json.as_deref()),
         Command::Stream {
             file,

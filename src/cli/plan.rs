@@ -222,3 +222,77 @@ fn sample_json(s: &crate::planner::PathSample, out: &mut String) {
     list(out, "qdd", &mut s.qdd.iter().copied());
     out.push_str("}\n");
 }
+
+/// `tangent plan --batch`: every non-blank line of `file` is a plan file
+/// (paths relative to `file`'s folder, an optional `"id"` echoed), planned
+/// on `threads` workers; one report line each, in input order, with
+/// `"line"` and `"id"`; a bad line is an error record. Lines are read in
+/// chunks, so memory stays bounded however long the file. A progress bar
+/// goes to stderr when it is a terminal. Exit status 1 when a line is an
+/// error or its plan is not ok.
+pub(super) fn batch(file: &Path, threads: Option<usize>) -> Result<u8, CliError> {
+    let threads = super::lines::thread_count(threads)?;
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "tangent: {spinner} {pos} plans, {per_sec}, {elapsed}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+    );
+    let code = super::lines::run_lines(Some(file), threads, |line, text| {
+        let answer = batch_line(file, line, text);
+        bar.inc(1);
+        answer
+    });
+    bar.finish_and_clear();
+    code
+}
+
+/// One line of a batch: its report, or an error record.
+fn batch_line(file: &Path, line: usize, text: &str) -> (String, bool) {
+    use crate::format::{error_line, Id};
+    #[derive(serde::Deserialize)]
+    struct WithId {
+        id: Option<Id>,
+    }
+    let id = serde_json::from_str::<WithId>(text).ok().and_then(|w| w.id);
+    let mut value: Value = match serde_json::from_str(text) {
+        Ok(v) => v,
+        Err(e) => return (error_line(id, line, "invalid_json", e.to_string()), true),
+    };
+    if let Some(obj) = value.as_object_mut() {
+        obj.remove("id");
+    }
+    let clock = Instant::now();
+    let planned = PlanFile::from_value(&value, file).and_then(|p| {
+        let planner = p.planner()?;
+        let result = planner
+            .plan(&p.request)
+            .map_err(|e| crate::format::FileError::Planner {
+                path: file.to_path_buf(),
+                source: e,
+            })?;
+        Ok((p.request.timing, result))
+    });
+    match planned {
+        Err(e) => (error_line(id, line, "invalid_plan", e.to_string()), true),
+        Ok((timing, result)) => {
+            let mut report = report(&result, timing, None, clock.elapsed().as_secs_f64() * 1e3);
+            if let Some(obj) = report.as_object_mut() {
+                obj.remove("trajectory_csv");
+            }
+            let ok = result.status == PlanStatus::Ok;
+            // The id as the very text it was given, then the line number.
+            match serde_json::to_string(&report) {
+                Ok(body) => {
+                    let id = id.as_ref().map_or("null", |i| i.get());
+                    (format!("{{\"id\":{id},\"line\":{line},{}", &body[1..]), !ok)
+                }
+                Err(e) => (
+                    error_line(id, line, "non_finite_result", e.to_string()),
+                    true,
+                ),
+            }
+        }
+    }
+}
