@@ -646,14 +646,7 @@ pub unsafe extern "C" fn tangent_plan_sample(
         let p = live(plan, Kind::Plan, "plan")?;
         out_ptr(rows, "rows")?;
         let path = path_of(p)?;
-        let times = sample_times(path.t_final(), rate_hz)?;
-        *rows = times.len();
-        if buf.is_null() || rows_cap < times.len() {
-            return Err(Fail(
-                TangentStatus::BufferTooSmall,
-                format!("{} rows needed", times.len()),
-            ));
-        }
+        let times = sample_rows(path.t_final(), rate_hz, buf, rows_cap, rows)?;
         let width = 10 + 3 * p.dof;
         let out = std::slice::from_raw_parts_mut(buf, times.len() * width);
         let mut s = p.sample.borrow_mut();
@@ -672,6 +665,29 @@ pub unsafe extern "C" fn tangent_plan_sample(
         }
         Ok(())
     })
+}
+
+/// The sample times of a `_sample` call, with the row count written to
+/// `rows`; [`TangentStatus::BufferTooSmall`] when `buf` has too few.
+///
+/// # Safety
+/// `rows` is writable.
+unsafe fn sample_rows(
+    tf: f64,
+    rate_hz: f64,
+    buf: *mut f64,
+    rows_cap: usize,
+    rows: *mut usize,
+) -> Result<Vec<f64>, Fail> {
+    let times = sample_times(tf, rate_hz)?;
+    *rows = times.len();
+    if buf.is_null() || rows_cap < times.len() {
+        return Err(Fail(
+            TangentStatus::BufferTooSmall,
+            format!("{} rows needed", times.len()),
+        ));
+    }
+    Ok(times)
 }
 
 /// Sample times every `1 / rate_hz` from 0, and `tf`.
@@ -792,14 +808,7 @@ pub unsafe extern "C" fn tangent_solution_sample(
     guard("tangent_solution_sample", || {
         let s = live(solution, Kind::Solution, "solution")?;
         out_ptr(rows, "rows")?;
-        let times = sample_times(s.solution.t_final(), rate_hz)?;
-        *rows = times.len();
-        if buf.is_null() || rows_cap < times.len() {
-            return Err(Fail(
-                TangentStatus::BufferTooSmall,
-                format!("{} rows needed", times.len()),
-            ));
-        }
+        let times = sample_rows(s.solution.t_final(), rate_hz, buf, rows_cap, rows)?;
         let n = s.solution.dim();
         let width = 1 + 3 * n;
         let out = std::slice::from_raw_parts_mut(buf, times.len() * width);
