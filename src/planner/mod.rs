@@ -42,6 +42,7 @@ use crate::error::RobotError;
 use crate::robot::motion::{JointTrajectory, LimitReport, Orientation, Violation};
 use crate::robot::rbar::RbarOptions;
 use crate::robot::{Chain, Robot};
+pub use crate::timing::uniform_times;
 use crate::timing::{TimedSample, TimingError, TimingMode};
 use nalgebra::Vector3;
 use thiserror::Error;
@@ -183,24 +184,6 @@ pub struct TipSample {
     pub velocity: Vector3<f64>,
     /// Acceleration (m/s^2).
     pub acceleration: Vector3<f64>,
-}
-
-/// Times every `1 / rate_hz` s from 0 to `tf`, and `tf` itself when it is
-/// not on that grid; `None` for a rate that is not positive and finite or
-/// more than 1e9 samples.
-pub fn uniform_times(tf: f64, rate_hz: f64) -> Option<Vec<f64>> {
-    if !(rate_hz > 0.0 && rate_hz.is_finite() && tf >= 0.0) {
-        return None;
-    }
-    let n = (tf * rate_hz).floor();
-    if !(n < 1e9) {
-        return None;
-    }
-    let mut times: Vec<f64> = (0..=n as u64).map(|k| k as f64 / rate_hz).collect();
-    if times.last().is_some_and(|&t| t < tf) {
-        times.push(tf);
-    }
-    Some(times)
 }
 
 /// One instant of a [`PlannedPath`] ([`PlannedPath::at`]), in reusable
@@ -567,16 +550,8 @@ impl Planner {
     pub(crate) fn join(&self, legs: Vec<Leg>, padding: f64) -> Result<PlannedPath, PlannerError> {
         let first = &legs[0].trajectory;
         let n = first.dof();
-        let mut trajectory = JointTrajectory {
-            joint_names: first.joint_names.clone(),
-            times: Vec::new(),
-            q: Vec::new(),
-            qd: Vec::new(),
-            qdd: Vec::new(),
-            max_position_error: 0.0,
-            max_orientation_error: 0.0,
-            newton_steps: 0,
-        };
+        let samples = legs.iter().map(|l| l.trajectory.len()).sum();
+        let mut trajectory = JointTrajectory::with_capacity(first.joint_names.clone(), samples);
         let mut tip = Vec::new();
         let mut offset = 0.0;
         for (k, leg) in legs.iter().enumerate() {

@@ -137,6 +137,22 @@ impl LimitReport {
 }
 
 impl JointTrajectory {
+    /// An empty trajectory of the joints `joint_names` with room for
+    /// `samples` samples, errors and Newton steps at zero.
+    pub fn with_capacity(joint_names: Vec<String>, samples: usize) -> JointTrajectory {
+        let n = joint_names.len();
+        JointTrajectory {
+            joint_names,
+            times: Vec::with_capacity(samples),
+            q: Vec::with_capacity(samples * n),
+            qd: Vec::with_capacity(samples * n),
+            qdd: Vec::with_capacity(samples * n),
+            max_position_error: 0.0,
+            max_orientation_error: 0.0,
+            newton_steps: 0,
+        }
+    }
+
     /// Number of joints.
     pub fn dof(&self) -> usize {
         self.joint_names.len()
@@ -550,17 +566,8 @@ pub(crate) fn follow_states(
             advice: "lower the sample rate or raise rbar",
         });
     }
-    let expected = expected_f as usize;
-    let mut out = JointTrajectory {
-        joint_names: chain.joints().iter().map(|j| j.name.clone()).collect(),
-        times: Vec::with_capacity(expected),
-        q: Vec::with_capacity(expected * n),
-        qd: Vec::with_capacity(expected * n),
-        qdd: Vec::with_capacity(expected * n),
-        max_position_error: 0.0,
-        max_orientation_error: 0.0,
-        newton_steps: 0,
-    };
+    let names = chain.joints().iter().map(|j| j.name.clone()).collect();
+    let mut out = JointTrajectory::with_capacity(names, expected_f as usize);
     let mut q = q0.to_vec();
     let mut qd = vec![0.0; n];
     let mut qdd = vec![0.0; n];

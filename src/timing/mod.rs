@@ -288,9 +288,7 @@ pub struct Retimed {
     pub path: JointPath,
     /// The outcome.
     pub status: TimingStatus,
-    /// The grid points (knot indices of the path).
-    grid: Vec<usize>,
-    /// `s'^2` at the grid points.
+    /// `s'^2` at the grid points (the path's knots).
     pub x: Vec<f64>,
     /// `s''` over each stage.
     pub u: Vec<f64>,
@@ -347,6 +345,26 @@ impl TimedSample {
             point: PathPoint::new(dof),
         }
     }
+}
+
+/// Times every `1 / rate_hz` s from 0 to `tf`, and `tf` itself when it is
+/// not on that grid; `None` for a rate that is not positive and finite or
+/// more than 1e9 samples.
+pub fn uniform_times(tf: f64, rate_hz: f64) -> Option<Vec<f64>> {
+    if !(rate_hz > 0.0 && rate_hz.is_finite() && tf >= 0.0) {
+        return None;
+    }
+    let n = (tf * rate_hz).floor();
+    if !(n < 1e9) {
+        return None;
+    }
+    let mut times: Vec<f64> = (0..=n as u64)
+        .map(|k| (k as f64 / rate_hz).min(tf))
+        .collect();
+    if times.last().is_some_and(|&t| t < tf) {
+        times.push(tf);
+    }
+    Some(times)
 }
 
 /// The tip at one sample of a re-timed motion.
@@ -569,7 +587,6 @@ pub fn retime_path(
     Ok(Retimed {
         path,
         status: fine.status,
-        grid,
         x: fine.x,
         u: fine.u,
         t: fine.t,
@@ -638,17 +655,17 @@ pub fn retime(
 impl Retimed {
     /// Stages of the grid.
     pub fn stages(&self) -> usize {
-        self.grid.len() - 1
+        self.path.knots().len() - 1
     }
 
-    /// The grid points in `s`.
+    /// The grid points in `s`: the path's knots.
     pub fn grid_s(&self) -> impl Iterator<Item = f64> + '_ {
-        self.grid.iter().map(|&k| self.path.knots()[k])
+        self.path.knots().iter().copied()
     }
 
     /// The stretches where one constraint binds, in order.
     pub fn bindings(&self) -> Vec<Binding> {
-        let s: Vec<f64> = self.grid_s().collect();
+        let s = self.path.knots();
         let mut out: Vec<Binding> = Vec::new();
         for (i, &c) in self.stage_binding.iter().enumerate() {
             match out.last_mut() {
@@ -669,50 +686,62 @@ impl Retimed {
     /// The motion at time `t` (clamped to `[0, T]`) into `out`; O(log N),
     /// allocates nothing.
     pub fn at(&self, t: f64, out: &mut TimedSample) {
-        let t = t.clamp(0.0, self.t_final);
-        let m = self.stages();
-        let i = (self.t.partition_point(|&v| v <= t).max(1) - 1).min(m.saturating_sub(1));
+        let (i, t) = self.stage_of(t);
         self.at_in(i, t, out);
     }
 
-    fn at_in(&self, i: usize, t: f64, out: &mut TimedSample) {
+    /// `(s, s')` at time `t` on stage (knot interval) `i`; `s''` is `u[i]`.
+    fn path_speed(&self, i: usize, t: f64) -> (f64, f64) {
         let knots = self.path.knots();
-        let (k0, k1) = (self.grid[i], self.grid[i + 1]);
-        let (s0, s1) = (knots[k0], knots[k1]);
         let tau = t - self.t[i];
         let u = self.u[i];
         let v0 = self.x[i].sqrt();
-        let s = (s0 + tau * (v0 + 0.5 * u * tau)).clamp(s0, s1);
-        let sd = (v0 + u * tau).max(0.0);
-        out.sdd = u;
-        // The knot interval holding s, within the grid's stage.
-        let mut k = k0;
-        while k + 1 < k1 && knots[k + 1] <= s {
-            k += 1;
-        }
-        self.path.eval_in(k, s, &mut out.point);
-        let p = &out.point;
-        for j in 0..self.path.dof() {
-            out.q[j] = p.q[j];
-            out.qd[j] = p.qs[j] * sd;
-            out.qdd[j] = p.qs[j] * u + p.qss[j] * sd * sd;
-        }
-        let tip = self.path.tip_in(k, s);
-        out.tip = TipState {
+        let s = (knots[i] + tau * (v0 + 0.5 * u * tau)).clamp(knots[i], knots[i + 1]);
+        (s, (v0 + u * tau).max(0.0))
+    }
+
+    /// The tip at time `t` on stage `i`.
+    fn tip_in(&self, i: usize, t: f64) -> TipState {
+        let (s, sd) = self.path_speed(i, t);
+        let u = self.u[i];
+        let tip = self.path.tip_in(i, s);
+        TipState {
             t,
             s,
             sd,
             position: tip.x,
             velocity: tip.xs * sd,
             acceleration: tip.xs * u + tip.xss * (sd * sd),
-        };
+        }
     }
 
-    /// The tip at time `t` (clamped to `[0, T]`).
+    fn at_in(&self, i: usize, t: f64, out: &mut TimedSample) {
+        let (s, sd) = self.path_speed(i, t);
+        let u = self.u[i];
+        out.sdd = u;
+        self.path.eval_in(i, s, &mut out.point);
+        let p = &out.point;
+        for j in 0..self.path.dof() {
+            out.q[j] = p.q[j];
+            out.qd[j] = p.qs[j] * sd;
+            out.qdd[j] = p.qs[j] * u + p.qss[j] * sd * sd;
+        }
+        out.tip = self.tip_in(i, t);
+    }
+
+    /// The stage holding time `t` (clamped to `[0, T]`), and `t` clamped.
+    fn stage_of(&self, t: f64) -> (usize, f64) {
+        let t = t.clamp(0.0, self.t_final);
+        let m = self.stages();
+        let i = (self.t.partition_point(|&v| v <= t).max(1) - 1).min(m.saturating_sub(1));
+        (i, t)
+    }
+
+    /// The tip at time `t` (clamped to `[0, T]`); O(log N), allocates
+    /// nothing and evaluates no joint.
     pub fn tip_at(&self, t: f64) -> TipState {
-        let mut out = TimedSample::new(self.path.dof());
-        self.at(t, &mut out);
-        out.tip
+        let (i, t) = self.stage_of(t);
+        self.tip_in(i, t)
     }
 
     /// Samples every `1 / rate_hz` s from 0, and at `T`, as a joint
@@ -720,35 +749,19 @@ impl Retimed {
     /// not positive and finite or a timing that is not
     /// [`TimingStatus::Ok`].
     pub fn sample(&self, rate_hz: f64) -> Option<(JointTrajectory, Vec<TipState>)> {
-        if !(rate_hz > 0.0 && rate_hz.is_finite()) || self.status != TimingStatus::Ok {
+        if self.status != TimingStatus::Ok {
             return None;
         }
         let n = self.path.dof();
-        let count = (self.t_final * rate_hz).floor();
-        if !(count < 1e9) {
-            return None;
-        }
-        let count = count as usize;
-        let mut times: Vec<f64> = (0..=count).map(|k| k as f64 / rate_hz).collect();
-        if times[count] < self.t_final {
-            times.push(self.t_final);
-        }
-        let mut traj = JointTrajectory {
-            joint_names: self.path.joint_names().to_vec(),
-            times: Vec::with_capacity(times.len()),
-            q: Vec::with_capacity(times.len() * n),
-            qd: Vec::with_capacity(times.len() * n),
-            qdd: Vec::with_capacity(times.len() * n),
-            max_position_error: self.path.max_position_error(),
-            max_orientation_error: 0.0,
-            newton_steps: 0,
-        };
+        let times = uniform_times(self.t_final, rate_hz)?;
+        let mut traj =
+            JointTrajectory::with_capacity(self.path.joint_names().to_vec(), times.len());
+        traj.max_position_error = self.path.max_position_error();
         let mut tips = Vec::with_capacity(times.len());
         let mut out = TimedSample::new(n);
         let mut i = 0;
         let m = self.stages();
         for &t in &times {
-            let t = t.min(self.t_final);
             while i + 1 < m && self.t[i + 1] <= t {
                 i += 1;
             }
