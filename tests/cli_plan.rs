@@ -4,16 +4,11 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+mod cli_common;
+
+/// `tangent ARGS` with nothing on standard input.
 fn tangent(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_tangent"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    cli_common::tangent(args, "")
 }
 
 fn root(rel: &str) -> String {
@@ -81,6 +76,12 @@ fn plan_finds_the_detour_and_writes_tip_and_joint_columns() {
         assert_eq!(leg["retimed"], true);
         assert!(leg["T"].as_f64().unwrap() < leg["T_law"].as_f64().unwrap());
         let binding = leg["binding"].as_array().unwrap();
+        if leg == &report["legs"][0] {
+            // The README's figures: shoulder_pan's acceleration to s = 0.388.
+            assert_eq!(binding[0]["joint"], "shoulder_pan_joint");
+            assert_eq!(binding[0]["s"][1].as_f64().unwrap(), 0.388);
+            assert!((binding[0]["t"][1].as_f64().unwrap() - 0.0785).abs() < 5e-5);
+        }
         assert!(binding.iter().any(|b| b["constraint"] == "joint_velocity"));
         assert!(binding
             .iter()
