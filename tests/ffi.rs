@@ -15,7 +15,7 @@ fn root(rel: &str) -> String {
     format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
 }
 
-/// `target/<profile>`, where cargo put `libtangent.a` for this test run.
+/// `target/<profile>`, whose `deps/` holds `libtangent.a` for this run.
 fn profile_dir() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
     exe.parent().unwrap().parent().unwrap().to_path_buf()
@@ -34,8 +34,13 @@ fn build_c_host() -> Option<PathBuf> {
         eprintln!("no `cc`: the C host is not built");
         return None;
     }
-    let lib = profile_dir().join("libtangent.a");
-    assert!(lib.exists(), "{} missing", lib.display());
+    // `cargo test` builds the static library into deps/ (only `cargo
+    // build` copies it up to the profile directory).
+    let dir = profile_dir();
+    let lib = [dir.join("deps/libtangent.a"), dir.join("libtangent.a")]
+        .into_iter()
+        .find(|p| p.exists())
+        .unwrap_or_else(|| panic!("no libtangent.a under {}", dir.display()));
     let exe = std::env::temp_dir().join(format!("tangent-c-host-{}", std::process::id()));
     let out = Command::new("cc")
         .args(["-std=c11", "-O1", "-g", "-Wall", "-Wextra", "-Werror", "-I"])
