@@ -44,6 +44,8 @@ pub mod ffi;
 pub mod format;
 pub mod plane;
 pub mod planner;
+#[cfg(feature = "plot")]
+pub mod plot;
 #[cfg(feature = "python")]
 pub mod python;
 pub mod rng;
@@ -54,6 +56,7 @@ pub mod solver;
 pub mod timing;
 pub mod tolerances;
 pub mod verify;
+pub mod view;
 
 pub use dynamic::{solve_slice, AnySolution};
 pub use error::{CollisionError, InputError, RobotError, SolveError};

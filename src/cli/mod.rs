@@ -4,6 +4,7 @@
 mod bench;
 pub mod lines;
 mod plan;
+mod plot;
 pub mod robot;
 mod servo;
 mod solve;
@@ -215,6 +216,26 @@ pub enum Command {
         #[arg(long)]
         realtime: bool,
     },
+    /// SVG figures: the paper's Fig. 1 for one solve, or a plan's tip,
+    /// joints and clearance against time.
+    Plot {
+        /// What to plot.
+        #[command(subcommand)]
+        command: PlotCommand,
+    },
+    /// Write a plan as one self-contained HTML page (robot, scene, tip
+    /// path, time slider and play button; the first contact or the closest
+    /// approach marked) to open in a browser.
+    View {
+        /// The plan file (JSON).
+        file: PathBuf,
+        /// The page (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Frames over the move (2 to 10000).
+        #[arg(long, default_value_t = 240)]
+        frames: usize,
+    },
     /// Time the solver on seeded random 3-D moves (w0, z0 uniform in [-1, 1]^3,
     /// rbar = 2, splitmix64) and print one JSON object.
     Bench {
@@ -258,6 +279,54 @@ pub enum Command {
         /// Worker threads (1 to 1024; default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+    },
+}
+
+/// `tangent plot` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum PlotCommand {
+    /// The minimum-time path in the plane of the motion with the control's
+    /// direction marked (the paper's Fig. 1).
+    Solve {
+        /// Initial position relative to the goal, comma-separated (n = 1..3).
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_hyphen_values = true,
+            required = true
+        )]
+        w0: Vec<f64>,
+        /// Initial velocity, comma-separated.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_hyphen_values = true,
+            required = true
+        )]
+        z0: Vec<f64>,
+        /// Acceleration bound (> 0).
+        #[arg(long, allow_hyphen_values = true)]
+        rbar: f64,
+        /// Mark the control every this many seconds (default 0.5, as in the
+        /// paper).
+        #[arg(long, allow_hyphen_values = true, conflicts_with = "marks")]
+        every: Option<f64>,
+        /// Mark the control at this many instants over [0, T] instead.
+        #[arg(long)]
+        marks: Option<usize>,
+        /// The SVG file (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// A plan file's move: the tip's position, velocity and acceleration
+    /// with the bound, the joints as shares of their limits, and the
+    /// clearance along the path.
+    Plan {
+        /// The plan file (JSON).
+        file: PathBuf,
+        /// The SVG file (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -432,6 +501,12 @@ pub enum CliError {
     /// A re-planning specification was rejected.
     #[error("{0}")]
     Replan(#[from] crate::servo::replan::ReplanError),
+    /// A figure could not be drawn.
+    #[error("{0}")]
+    Plot(#[from] crate::plot::PlotError),
+    /// A plan's page could not be made.
+    #[error("{0}")]
+    View(#[from] crate::view::ViewError),
     /// The input is valid but the move cannot be made (an unreachable goal,
     /// no bound within the limits): exit status 1, not 2.
     #[error("the move cannot be made: {0}")]
@@ -511,6 +586,27 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::Verify { file, threads } => solve::run_verify(file.as_deref(), threads),
         Command::Trajectory { w0, z0, rbar, rate } => trajectory::run(&w0, &z0, rbar, rate),
         Command::Bench { n, seed } => bench::run(n, seed),
+        Command::Plot {
+            command:
+                PlotCommand::Solve {
+                    w0,
+                    z0,
+                    rbar,
+                    every,
+                    marks,
+                    out,
+                },
+        } => {
+            let marks = match (every, marks) {
+                (_, Some(n)) => crate::plot::Marks::Count(n),
+                (every, None) => crate::plot::Marks::Every(every.unwrap_or(0.5)),
+            };
+            plot::solve(&w0, &z0, rbar, marks, out.as_deref())
+        }
+        Command::Plot {
+            command: PlotCommand::Plan { file, out },
+        } => plot::plan(&file, out.as_deref()),
+        Command::View { file, out, frames } => plot::view(&file, out.as_deref(), frames),
         Command::Replan { spec } => servo::run_replan(&spec),
         Command::Lqr { file, threads } => {
             servo::run_lines(file.as_deref(), threads, servo::lqr_line)

@@ -48,9 +48,9 @@ pub mod srdf;
 pub use error::CollisionError;
 pub use model::{Body, CollisionModel, ModelOptions, Part};
 pub use path::{
-    check_path, configuration_clearance, Clearance, Contact, HermitePath, Other, PathCheckOptions,
-    PathReport, PathStatus,
+    check_path, clearance_profile, configuration_clearance, Clearance, Contact, HermitePath, Other,
+    PathCheckOptions, PathReport, PathStatus,
 };
 pub use scene::{Obstacle, ObstacleShape, Scene};
-pub use shape::{mesh, MeshMode};
+pub use shape::{mesh, triangulate, MeshMode, Triangles};
 pub use srdf::{DisabledPair, Srdf, SrdfOptions};

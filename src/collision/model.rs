@@ -299,6 +299,18 @@ impl CollisionModel {
         out.extend(body.parts.iter().map(|p| frame * p.offset_pose));
     }
 
+    /// The surface of body `b` in its chain frame, every part's
+    /// [`triangulate`](super::triangulate)d shape at its offset (for drawing).
+    pub fn body_triangles(&self, b: usize) -> super::Triangles {
+        let mut out = super::Triangles::default();
+        for part in &self.bodies[b].parts {
+            if let Some(t) = super::triangulate(&part.shape) {
+                out.append(t.transformed(&part.offset));
+            }
+        }
+        out
+    }
+
     /// The poses of a body's parts as nalgebra isometries (for callers
     /// outside the collision layer, e.g. tests against URDF transforms).
     pub fn part_isometries(&self, k: &Kinematics, b: usize) -> Vec<Isometry3<f64>> {

@@ -678,13 +678,63 @@ pub fn configuration_clearance(
         a: Vec::new(),
         b: Vec::new(),
     };
-    let mut best: Option<(f64, String, Other)> = None;
-    for g in &groups {
-        if let Some((d, with)) = measure(model, scene, g, &mut sc) {
+    nearest(model, scene, &groups, &mut sc)
+        .map(|(d, b, with)| (d, model.bodies()[b].link.clone(), with))
+}
+
+/// The nearest group at the configuration in `sc.k`: `(distance, body, what)`.
+fn nearest(
+    model: &CollisionModel,
+    scene: &Scene,
+    groups: &[Group],
+    sc: &mut Scratch,
+) -> Option<(f64, usize, Other)> {
+    let mut best: Option<(f64, usize, Other)> = None;
+    for g in groups {
+        if let Some((d, with)) = measure(model, scene, g, sc) {
             if best.as_ref().is_none_or(|b| d < b.0) {
-                best = Some((d, model.bodies()[g.body].link.clone(), with));
+                best = Some((d, g.body, with));
             }
         }
     }
     best
+}
+
+/// The smallest clearance at samples of `trajectory`, as
+/// [`configuration_clearance`] measures it: `(t, distance)` at every
+/// `stride`-th sample and the last, with `stride` the smallest that keeps
+/// the count at most `max_points` (at least 2). Empty when there is nothing
+/// to measure. For plots: between samples only [`check_path`] bounds it.
+pub fn clearance_profile(
+    model: &CollisionModel,
+    scene: &Scene,
+    chain: &Chain,
+    trajectory: &JointTrajectory,
+    self_collision: bool,
+    max_points: usize,
+) -> Vec<(f64, f64)> {
+    let n = trajectory.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let stride = n.div_ceil(max_points.max(2) - 1).max(1);
+    let groups = groups(model, scene, self_collision);
+    let mut sc = Scratch {
+        k: chain.kinematics(),
+        q: Vec::new(),
+        a: Vec::new(),
+        b: Vec::new(),
+    };
+    let mut out = Vec::with_capacity(n / stride + 2);
+    let picks = (0..n)
+        .step_by(stride)
+        .chain(((n - 1) % stride != 0).then_some(n - 1));
+    for i in picks {
+        chain.kinematics_into(trajectory.q_at(i), &mut sc.k);
+        match nearest(model, scene, &groups, &mut sc) {
+            Some((d, _, _)) => out.push((trajectory.times[i], d)),
+            None => return Vec::new(),
+        }
+    }
+    out
 }

@@ -11,7 +11,7 @@
 use super::adapter;
 use super::error::CollisionError;
 use super::model::{shape_depth, shape_distance, Part};
-use super::shape::{to_parry, MeshMode};
+use super::shape::{to_parry, MeshMode, Triangles};
 use crate::robot::Shape;
 use nalgebra::{Isometry3, Unit, Vector3};
 use parry3d_f64::bounding_volume::Aabb;
@@ -153,6 +153,35 @@ impl Scene {
     /// `true` if the scene has no obstacles.
     pub fn is_empty(&self) -> bool {
         self.obstacles.is_empty()
+    }
+
+    /// The surface of obstacle `i` in the base frame (for drawing); a
+    /// half-space is the square of half side `half_side` of its boundary
+    /// centred on the point nearest `around`.
+    pub fn triangles(&self, i: usize, around: &Vector3<f64>, half_side: f64) -> Triangles {
+        let (pose, shape) = &self.shapes[i];
+        if let ObstacleShape::HalfSpace { normal, offset } = &self.obstacles[i].shape {
+            let n = normal.into_inner();
+            let centre = around - n * (n.dot(around) - offset);
+            let u = n.cross(&if n.x.abs() < 0.9 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            });
+            let u = u.normalize() * half_side;
+            let v = n.cross(&u);
+            let vertices = [-u - v, u - v, u + v, -u + v]
+                .iter()
+                .map(|d| nalgebra::Point3::from(centre + d))
+                .collect();
+            return Triangles {
+                vertices,
+                indices: vec![[0, 1, 2], [0, 2, 3]],
+            };
+        }
+        super::triangulate(shape)
+            .map(|t| t.transformed(&adapter::isometry(pose)))
+            .unwrap_or_default()
     }
 
     /// Exact distance from `shape` at `pose` to obstacle `i`.

@@ -133,3 +133,55 @@ pub fn mesh(
         .map_err(|e| bad(format!("not a triangle mesh: {e:?}"))),
     }
 }
+
+/// A shape's surface as triangles (for drawing, not for queries).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Triangles {
+    /// Vertices.
+    pub vertices: Vec<nalgebra::Point3<f64>>,
+    /// Counter-clockwise (outward) vertex triples.
+    pub indices: Vec<[u32; 3]>,
+}
+
+impl Triangles {
+    /// The same triangles moved by `pose`.
+    pub fn transformed(mut self, pose: &Isometry3<f64>) -> Triangles {
+        for v in &mut self.vertices {
+            *v = pose * *v;
+        }
+        self
+    }
+
+    /// Appends `other`.
+    pub fn append(&mut self, other: Triangles) {
+        let base = self.vertices.len() as u32;
+        self.vertices.extend(other.vertices);
+        self.indices
+            .extend(other.indices.into_iter().map(|t| t.map(|i| i + base)));
+    }
+}
+
+/// Segments around a round shape's axis in [`triangulate`].
+const ROUND_SUBDIVISIONS: u32 = 24;
+
+/// The surface of a parry shape in its own frame, by parry's
+/// discretisations (balls, cylinders and capsules with 24 segments around);
+/// `None` for shapes without a bounded surface (half-spaces) and kinds the
+/// collision layer never builds.
+pub fn triangulate(shape: &SharedShape) -> Option<Triangles> {
+    use parry3d_f64::shape::TypedShape;
+    let n = ROUND_SUBDIVISIONS;
+    let (vertices, indices) = match shape.as_typed_shape() {
+        TypedShape::Ball(s) => s.to_trimesh(n, n / 2),
+        TypedShape::Cuboid(s) => s.to_trimesh(),
+        TypedShape::Cylinder(s) => s.to_trimesh(n),
+        TypedShape::Capsule(s) => s.to_trimesh(n, n / 2),
+        TypedShape::ConvexPolyhedron(s) => s.to_trimesh(),
+        TypedShape::TriMesh(s) => (s.vertices().to_vec(), s.indices().to_vec()),
+        _ => return None,
+    };
+    Some(Triangles {
+        vertices: vertices.into_iter().map(adapter::point3).collect(),
+        indices,
+    })
+}

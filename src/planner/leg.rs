@@ -79,6 +79,12 @@ impl Leg {
         self.trajectory.times.last().copied().unwrap_or(0.0)
     }
 
+    /// The tip's acceleration bound that holds over the leg (m/s^2): the
+    /// re-timing's when re-timed, else `rbar`, the law's.
+    pub fn tip_bound(&self) -> f64 {
+        self.retimed.as_ref().map_or(self.rbar, |r| r.tip_bound)
+    }
+
     /// The tip (position in the base frame, velocity, acceleration) at the
     /// leg's time `t`.
     pub fn tip_at(&self, t: f64) -> [Vector3<f64>; 3] {

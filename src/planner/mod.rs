@@ -608,6 +608,24 @@ impl Planner {
         )?)
     }
 
+    /// The smallest clearance (scene and self-collision pairs) at up to
+    /// `max_points` samples of `trajectory`: `(t, distance)`, for plots
+    /// ([`crate::collision::clearance_profile`]).
+    pub fn clearance_profile(
+        &self,
+        trajectory: &JointTrajectory,
+        max_points: usize,
+    ) -> Vec<(f64, f64)> {
+        crate::collision::clearance_profile(
+            &self.model,
+            &self.scene,
+            &self.chain,
+            trajectory,
+            PathCheckOptions::default().self_collision,
+            max_points,
+        )
+    }
+
     /// Checks a request without planning: what [`Planner::plan`] rejects
     /// with an `Err`, this rejects too.
     pub fn validate(&self, r: &MoveRequest) -> Result<(), PlannerError> {

@@ -306,6 +306,9 @@ pub struct Retimed {
     /// Whether the tip bound was tightened by it too (not for a moving
     /// start that uses the bound to the full, as the law's does).
     pub tip_margin: bool,
+    /// The tip's acceleration bound it was re-timed within (m/s^2,
+    /// `INFINITY` for none), before any margin.
+    pub tip_bound: f64,
     /// Grids tried, the last one kept.
     pub refinements: usize,
 }
@@ -595,6 +598,7 @@ pub fn retime_path(
         error_estimate: estimate,
         margin,
         tip_margin: tight.rbar < limits.rbar,
+        tip_bound: limits.rbar,
         refinements: 1,
     })
 }
