@@ -220,7 +220,7 @@ fn the_plan_figure_shows_the_planners_numbers() {
         .all(|l| l.retimed.is_some() && l.tip_bound() == 1000.0));
     assert!(texts
         .iter()
-        .any(|t| t == "bound 1000, 1000 m/s^2 (off the scale)"));
+        .any(|t| t == "bound 1000 m/s^2 (off the scale)"));
 }
 
 #[test]
@@ -249,4 +249,53 @@ fn an_empty_plan_or_a_bad_padding_is_rejected() {
             })
         ));
     }
+}
+
+/// Compares a figure with its checked-in copy; on a difference writes the
+/// fresh one beside it (`.new`) to look at and copy over.
+fn same_as_checked_in(name: &str, fresh: &str, exact: bool) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/figures")
+        .join(name);
+    let stored = std::fs::read_to_string(&path).unwrap();
+    let same = if exact {
+        stored == fresh
+    } else {
+        // The words and the number of curves: immune to a pixel's rounding.
+        let count = |s: &str| s.matches("<polyline").count();
+        texts(&stored) == texts(fresh) && count(&stored) == count(fresh)
+    };
+    if !same {
+        let new = path.with_extension("svg.new");
+        std::fs::write(&new, fresh).unwrap();
+        panic!(
+            "{} is out of date; the fresh figure is {} (README figures come from `tangent plot`)",
+            path.display(),
+            new.display()
+        );
+    }
+}
+
+#[test]
+fn the_readme_figures_are_what_the_code_draws() {
+    let sol = tangent::solve(&Vector2::new(15.0, 10.0), &Vector2::new(-1.0, 4.0), 1.0).unwrap();
+    same_as_checked_in(
+        "fig1.svg",
+        &plane_figure(&sol, Marks::Every(0.5)).unwrap(),
+        true,
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_tangent"))
+        .args(["plot", "plan"])
+        .arg(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/examples/scenes/ur5e_plan.json"
+        ))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    same_as_checked_in(
+        "ur5e_plan.svg",
+        &String::from_utf8(out.stdout).unwrap(),
+        false,
+    );
 }

@@ -172,6 +172,29 @@ fn names_that_look_like_markup_stay_data() {
 }
 
 #[test]
+fn a_colliding_move_marks_its_first_contact() {
+    let mut plan = PlanFile::read(&bundled("ur5e_plan.json")).unwrap();
+    plan.request.search.enabled = false; // the direct move hits the post
+    let (planner, result) = planned(&plan);
+    assert_eq!(result.status, PlanStatus::Collision);
+    let contact = result
+        .path
+        .as_ref()
+        .unwrap()
+        .collision
+        .first_contact
+        .clone()
+        .unwrap();
+    let data = view_data(&planner, &plan.request, &result, &ViewOptions::default()).unwrap();
+    assert_eq!(data["mark"]["kind"], "first_contact");
+    assert_eq!(data["mark"]["t"].as_f64().unwrap(), contact.t);
+    assert_eq!(data["mark"]["link"], contact.link.as_str());
+    assert_eq!(data["mark"]["with"]["name"], "post");
+    assert_eq!(data["mark"]["depth"].as_f64().unwrap(), contact.depth);
+    assert_eq!(data["status"], "collision");
+}
+
+#[test]
 fn an_unreachable_goal_shows_the_start() {
     let mut plan = PlanFile::read(&bundled("ur5e_plan.json")).unwrap();
     plan.request.goal = Vector3::new(3.0, 0.0, 0.5); // beyond the arm's reach
@@ -396,7 +419,7 @@ fn chromium_draws_the_arm_moving_and_the_figures() {
     let shot = screenshot(
         &browser,
         &format!("file://{}", dir.join("ur5e.svg").display()),
-        (1200, 1320),
+        (1320, 1320),
         "plan",
     );
     let ink = shot

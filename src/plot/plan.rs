@@ -31,8 +31,11 @@ pub struct PlanPlot<'a> {
 /// in the legend rather than drawn (it would flatten the curves).
 const OFF_SCALE: f64 = 3.0;
 
-/// Figure size (pixels) of [`plan_figure`].
-const PLAN_SIZE: (u32, u32) = (1200, 1320);
+/// Figure size (pixels) of [`plan_figure`], and the widths of the tip's
+/// column and the joints' (the joints' key takes the rest).
+const PLAN_SIZE: (u32, u32) = (1320, 1320);
+const TIP_WIDTH: u32 = 600;
+const JOINT_WIDTH: u32 = 560;
 
 /// Colours of the tip's components and of the joints (Tableau 10).
 const PALETTE: [RGBColor; 10] = [
@@ -98,11 +101,13 @@ pub fn plan_figure(p: &PlanPlot) -> Result<String, PlotError> {
         let body = root.titled(p.title, ("sans-serif", 20)).map_err(draw)?;
         let (_, h) = body.dim_in_pixel();
         let (top, bottom) = body.split_vertically(h * 3 / 4);
-        let (left, right) = top.split_horizontally(PLAN_SIZE.0 / 2);
+        let (left, right) = top.split_horizontally(TIP_WIDTH);
+        let (right, key) = right.split_horizontally(JOINT_WIDTH);
         let tip = left.split_evenly((3, 1));
         let joints = right.split_evenly((3, 1));
         tip_panels(&tip, p)?;
         joint_panels(&joints, p)?;
+        joint_key(&key, p)?;
         clearance_panel(&bottom, p)?;
         root.present().map_err(draw)?;
     }
@@ -153,6 +158,7 @@ fn tip_panels(areas: &[DrawingArea<SVGBackend, Shift>], p: &PlanPlot) -> Result<
     if !bound.is_empty() {
         curves.push(Curve::dashed("bound", PALETTE[3], bound));
     }
+    off_scale.dedup();
     if !off_scale.is_empty() {
         let list: Vec<String> = off_scale.iter().map(|r| format!("{r}")).collect();
         curves.push(Curve::dashed(
@@ -195,18 +201,13 @@ fn joint_panels(areas: &[DrawingArea<SVGBackend, Shift>], p: &PlanPlot) -> Resul
                 .map(|i| share(i, j).map(|s| (traj.times[i], s)))
                 .collect();
             match points {
-                Some(points) => curves.push(Curve::solid(
-                    p.joints[j].name.clone(),
-                    PALETTE[j % PALETTE.len()],
-                    points,
-                )),
+                Some(points) => curves.push(Curve::solid("", PALETTE[j % PALETTE.len()], points)),
                 None => left_out.push(p.joints[j].name.as_str()),
             }
         }
         let (t0, t1) = (traj.times[0], traj.times[traj.len() - 1]);
         for level in [-1.0, 1.0] {
-            let label = if level > 0.0 { "limit" } else { "" };
-            curves.push(Curve::dashed(label, BLACK, vec![(t0, level), (t1, level)]));
+            curves.push(Curve::dashed("", BLACK, vec![(t0, level), (t1, level)]));
         }
         let title = if left_out.is_empty() {
             title.to_string()
@@ -216,6 +217,35 @@ fn joint_panels(areas: &[DrawingArea<SVGBackend, Shift>], p: &PlanPlot) -> Resul
         panel(area, &title, "share", curves)?;
     }
     Ok(())
+}
+
+/// The joints' colours, once for the three joint panels.
+fn joint_key(area: &DrawingArea<SVGBackend, Shift>, p: &PlanPlot) -> Result<(), PlotError> {
+    let font = ("sans-serif", 12).into_font();
+    let mut y = 48;
+    let mut entry = |style: ShapeStyle, dashed: bool, text: &str| -> Result<(), PlotError> {
+        if dashed {
+            for x in [4, 14, 24] {
+                area.draw(&PathElement::new(vec![(x, y), (x + 6, y)], style))
+                    .map_err(draw)?;
+            }
+        } else {
+            area.draw(&PathElement::new(vec![(4, y), (30, y)], style))
+                .map_err(draw)?;
+        }
+        area.draw(&Text::new(text.to_string(), (36, y - 6), font.clone()))
+            .map_err(draw)?;
+        y += 20;
+        Ok(())
+    };
+    for (j, joint) in p.joints.iter().enumerate().take(p.trajectory.dof()) {
+        entry(
+            PALETTE[j % PALETTE.len()].stroke_width(2),
+            false,
+            &joint.name,
+        )?;
+    }
+    entry(BLACK.stroke_width(1), true, "limit (+-1)")
 }
 
 /// The clearance along the path.
@@ -297,6 +327,7 @@ fn panel(
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(draw)?;
+    let labelled = curves.iter().any(|c| !c.label.is_empty());
     for c in curves {
         let style = c.color.stroke_width(if c.dashed { 1 } else { 2 });
         let single = c.points.len() == 1;
@@ -323,6 +354,9 @@ fn panel(
                 .label(c.label)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
         }
+    }
+    if !labelled {
+        return Ok(());
     }
     chart
         .configure_series_labels()
