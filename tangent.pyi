@@ -21,6 +21,8 @@ class Solution:
     def dim(self) -> int: ...
     def state(self, t: float) -> Tuple[List[float], List[float], List[float]]: ...
     def sample(self, rate: float) -> Dict[str, np.ndarray]: ...
+    def figure(self, every: Optional[float] = None, marks: Optional[int] = None) -> str:
+        """The paper's Fig. 1 for this solve (SVG text)."""
 
 def solve(w0: Sequence[float], z0: Sequence[float], rbar: float) -> Solution:
     """Solves from position `w0` (relative to the goal) and velocity `z0` under |a| <= rbar."""
@@ -54,3 +56,7 @@ class Planner:
     @property
     def joint_names(self) -> List[str]: ...
     def plan(self, move: Optional[Dict[str, Any]] = None) -> Plan: ...
+    def figure(self, plan: Plan) -> str:
+        """The plan's tip, joints and clearance against time (SVG text)."""
+    def view(self, plan: Plan, frames: int = 240, title: str = "tangent plan") -> str:
+        """The plan as one self-contained HTML page."""

@@ -211,6 +211,7 @@ fn the_plan_figure_shows_the_planners_numbers() {
         .unwrap();
     let label = format!("closest {d_min:.4} m at t = {t_min:.4} s");
     assert!(texts.contains(&label), "{label}");
+    assert_eq!(label, "closest 0.0162 m at t = 0.3712 s"); // the README's
     assert!(texts.iter().any(|t| t == "padding 0.01 m"));
     // The re-timed legs' tip bound is the automatic cap, far above the
     // samples: named, not drawn.

@@ -3,13 +3,10 @@
 use super::{CliError, EXIT_OK};
 use crate::format::plan::PlanFile;
 use crate::planner::{PlanResult, Planner};
-use crate::plot::{Marks, PlanPlot};
+use crate::plot::Marks;
 use serde_json::json;
 use std::io::Write;
 use std::path::Path;
-
-/// Points of the clearance curve in a plan's figure.
-const CLEARANCE_POINTS: usize = 600;
 
 /// Writes `text` to `out`, or to standard output without one; with `out`,
 /// prints `summary` (one JSON line).
@@ -81,26 +78,9 @@ pub(super) fn plan(file: &Path, out: Option<&Path>) -> Result<u8, CliError> {
             result.reason.as_deref().unwrap_or("no path")
         )));
     };
-    let mut end = 0.0;
-    let rbar: Vec<(f64, f64)> = path
-        .legs
-        .iter()
-        .map(|l| {
-            end += l.t_final();
-            (end, l.tip_bound())
-        })
-        .collect();
-    let clearance = planner.clearance_profile(&path.trajectory, CLEARANCE_POINTS);
     let title = title(file, &result);
-    let svg = crate::plot::plan_figure(&PlanPlot {
-        title: &title,
-        tip: &path.tip,
-        rbar: &rbar,
-        trajectory: &path.trajectory,
-        joints: planner.chain().joints(),
-        clearance: &clearance,
-        padding: plan.request.padding,
-    })?;
+    let figure = crate::plot::planned_figure(&planner, path, plan.request.padding, &title)?;
+    let (svg, clearance) = (figure.svg, figure.clearance);
     let min = clearance.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
     let summary = json!({
         "out": out.map(|p| p.display().to_string()), "status": result.status.name(),

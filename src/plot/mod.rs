@@ -12,7 +12,7 @@
 
 mod plan;
 
-pub use plan::{plan_figure, PlanPlot};
+pub use plan::{plan_figure, planned_figure, PlanFigure, PlanPlot, CLEARANCE_POINTS};
 
 use crate::dynamic::AnySolution;
 use crate::solver::Solution;

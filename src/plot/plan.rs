@@ -1,7 +1,7 @@
 //! The figure of a planned move: seven panels against time.
 
 use super::{draw, padded, PlotError};
-use crate::planner::TipSample;
+use crate::planner::{PlannedPath, Planner, TipSample};
 use crate::robot::{ChainJoint, JointTrajectory};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -168,6 +168,50 @@ fn tip_panels(areas: &[DrawingArea<SVGBackend, Shift>], p: &PlanPlot) -> Result<
         ));
     }
     panel(&areas[2], "tip acceleration and its bound", "m/s^2", curves)
+}
+
+/// Points of the clearance curve in [`planned_figure`].
+pub const CLEARANCE_POINTS: usize = 600;
+
+/// A figure of [`planned_figure`] and the clearance profile it draws.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanFigure {
+    /// The SVG document.
+    pub svg: String,
+    /// `(t, distance)` at the samples drawn.
+    pub clearance: Vec<(f64, f64)>,
+}
+
+/// [`plan_figure`] of a path `planner` planned: each leg's tip bound
+/// ([`Leg::tip_bound`](crate::planner::Leg::tip_bound)), the chain's
+/// limits, and the clearance at up to [`CLEARANCE_POINTS`] samples
+/// ([`Planner::clearance_profile`]).
+pub fn planned_figure(
+    planner: &Planner,
+    path: &PlannedPath,
+    padding: f64,
+    title: &str,
+) -> Result<PlanFigure, PlotError> {
+    let mut end = 0.0;
+    let rbar: Vec<(f64, f64)> = path
+        .legs
+        .iter()
+        .map(|l| {
+            end += l.t_final();
+            (end, l.tip_bound())
+        })
+        .collect();
+    let clearance = planner.clearance_profile(&path.trajectory, CLEARANCE_POINTS);
+    let svg = plan_figure(&PlanPlot {
+        title,
+        tip: &path.tip,
+        rbar: &rbar,
+        trajectory: &path.trajectory,
+        joints: planner.chain().joints(),
+        clearance: &clearance,
+        padding,
+    })?;
+    Ok(PlanFigure { svg, clearance })
 }
 
 /// Sample `i`, joint `j` as a share of its limit (`None`: no limit).

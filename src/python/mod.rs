@@ -3,7 +3,8 @@
 //! `tangent.solve(w0, z0, rbar)` returning a `Solution` (`.T`,
 //! `.state(t)`, `.sample(rate)`), `tangent.Planner` (from a plan file or
 //! its JSON text) whose `.plan(move)` returns a `Plan` (`.status`,
-//! `.reason`, `.T`, `.T_law`, `.at(t)`, `.sample(rate)`), samples as NumPy
+//! `.reason`, `.T`, `.T_law`, `.at(t)`, `.sample(rate)`; `Planner.figure`
+//! and `Planner.view` draw it as SVG and HTML), samples as NumPy
 //! arrays, and the typed errors as exceptions: `tangent.InputError` (the
 //! input was rejected), subclasses of `tangent.TangentError`. Planning
 //! releases the GIL.
@@ -113,6 +114,19 @@ impl Solution {
         Ok(d)
     }
 
+    /// The paper's Fig. 1 for this solve as SVG text: the path in the plane
+    /// with the control's direction every `every` seconds (default 0.5),
+    /// or at `marks` instants over `[0, T]`.
+    #[pyo3(signature = (every = None, marks = None))]
+    fn figure(&self, every: Option<f64>, marks: Option<usize>) -> PyResult<String> {
+        let marks = match (every, marks) {
+            (Some(_), Some(_)) => return Err(input("give `every` or `marks`, not both")),
+            (_, Some(n)) => crate::plot::Marks::Count(n),
+            (every, None) => crate::plot::Marks::Every(every.unwrap_or(0.5)),
+        };
+        crate::plot::plane_figure_any(&self.inner, marks).map_err(input)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Solution(T={}, n={})",
@@ -193,7 +207,37 @@ impl Planner {
             result,
             names: self.joint_names(),
             timing: file.request.timing.name(),
+            request: file.request,
         })
+    }
+
+    /// The figure of `plan` (planned by this planner) as SVG text: the tip
+    /// against its bound, the joints against their limits, the clearance.
+    fn figure(&self, py: Python<'_>, plan: &Plan) -> PyResult<String> {
+        let path = plan.path()?;
+        let title = format!(
+            "{} ({}), T = {:.4} s",
+            plan.result.status.name(),
+            plan.result.method.name(),
+            path.t_final()
+        );
+        py.detach(|| crate::plot::planned_figure(&self.planner, path, plan.request.padding, &title))
+            .map(|f| f.svg)
+            .map_err(input)
+    }
+
+    /// `plan` (planned by this planner) as one self-contained HTML page to
+    /// open in a browser (the robot moving, the scene, the tip's path, the
+    /// first contact or closest approach), with `frames` frames.
+    #[pyo3(signature = (plan, frames = 240, title = "tangent plan"))]
+    fn view(&self, py: Python<'_>, plan: &Plan, frames: usize, title: &str) -> PyResult<String> {
+        let options = crate::view::ViewOptions {
+            title: title.to_string(),
+            frames,
+            ..crate::view::ViewOptions::default()
+        };
+        py.detach(|| crate::view::plan_html(&self.planner, &plan.request, &plan.result, &options))
+            .map_err(input)
     }
 }
 
@@ -213,6 +257,7 @@ struct Plan {
     result: PlanResult,
     names: Vec<String>,
     timing: &'static str,
+    request: crate::planner::MoveRequest,
 }
 
 impl Plan {

@@ -2,6 +2,7 @@
 the paper's example, the bundled UR5e plan, errors as exceptions."""
 
 import concurrent.futures
+import json
 import math
 import os
 
@@ -87,3 +88,30 @@ def test_planning_releases_the_gil_and_threads_agree():
     with concurrent.futures.ThreadPoolExecutor(2) as pool:
         results = list(pool.map(lambda _: planner.plan({"timing": "law"}).T, range(4)))
     assert len(set(results)) == 1
+
+
+def test_figures_and_the_view_are_text_to_save():
+    sol = tangent.solve([15.0, 10.0], [-1.0, 4.0], 1.0)
+    svg = sol.figure()
+    assert svg.startswith("<svg") and "T = 12.6413 s" in svg
+    # One red shaft per mark (26 at 0.5 s over 12.64 s) and the legend's.
+    assert svg.count('stroke="#FF0000" stroke-width="2" points="') == 2 * 26 + 1
+    assert sol.figure(marks=5).count("<polyline") < svg.count("<polyline")
+    with pytest.raises(tangent.InputError, match="every"):
+        sol.figure(every=0.0)
+    with pytest.raises(tangent.InputError, match="not both"):
+        sol.figure(every=0.5, marks=3)
+    planner = tangent.Planner(PLAN)
+    plan = planner.plan()
+    figure = planner.figure(plan)
+    assert figure.startswith("<svg") and "clearance along the path" in figure
+    page = planner.view(plan, frames=20, title="ur5e")
+    start = page.index('id="tangent-data">') + len('id="tangent-data">')
+    data = json.loads(page[start:page.index("</script>", start)])
+    assert len(data["times"]) == 20 and data["mark"]["kind"] == "closest_approach"
+    with pytest.raises(tangent.InputError, match="frames"):
+        planner.view(plan, frames=1)
+    far = planner.plan({"goal": {"position": [3.0, 0.0, 0.4]}, "search": {"enabled": False}})
+    with pytest.raises(tangent.TangentError, match="no path"):
+        planner.figure(far)
+    assert '"status":"unreachable"' in planner.view(far)
