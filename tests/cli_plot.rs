@@ -60,34 +60,19 @@ fn plot_plan_and_view_write_their_files() {
     assert!(summary["min_sampled_clearance"].as_f64().unwrap() > 0.01);
     roxmltree::Document::parse(&std::fs::read_to_string(&svg).unwrap()).unwrap();
     let html = scratch("ur5e.html");
-    let (code, stdout, stderr) = tangent(&[
-        "view",
-        &plan,
-        "--out",
-        &html.display().to_string(),
-        "--frames",
-        "60",
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    let summary: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
-    assert_eq!(summary["frames"], 60);
+    let h = html.display().to_string();
+    let view = |extra: &[&str]| -> serde_json::Value {
+        let (code, stdout, stderr) = tangent(&[&["view", &plan, "--out", &h], extra].concat());
+        assert_eq!(code, 0, "{stderr}");
+        serde_json::from_str(stdout.trim()).unwrap()
+    };
     // The README's "about 0.5 MB" is the default 240 frames.
-    let (code, stdout, _) = tangent(&["view", &plan, "--out", &html.display().to_string()]);
-    assert_eq!(code, 0);
-    let default: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let default = view(&[]);
     assert_eq!(default["frames"], 240);
     let bytes = default["bytes"].as_f64().unwrap();
     assert!((0.4e6..0.6e6).contains(&bytes), "{bytes} bytes");
-    let (code, stdout, _) = tangent(&[
-        "view",
-        &plan,
-        "--out",
-        &html.display().to_string(),
-        "--frames",
-        "60",
-    ]);
-    assert_eq!(code, 0);
-    let summary: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let summary = view(&["--frames", "60"]);
+    assert_eq!(summary["frames"], 60);
     let page = std::fs::read_to_string(&html).unwrap();
     assert_eq!(summary["bytes"].as_u64().unwrap() as usize, page.len());
     assert!(page.starts_with("<!DOCTYPE html>"));

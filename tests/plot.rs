@@ -6,7 +6,7 @@
 
 use nalgebra::{Vector1, Vector2, Vector3};
 use tangent::format::plan::PlanFile;
-use tangent::plot::{plan_figure, plane_figure, Marks, PlanPlot, PlotError};
+use tangent::plot::{plan_figure, plane_figure, planned_figure, Marks, PlanPlot, PlotError};
 
 /// Red polylines of two points (the arrow shafts) as pixel pairs.
 fn shafts(svg: &str) -> Vec<[(f64, f64); 2]> {
@@ -173,25 +173,9 @@ fn the_plan_figure_shows_the_planners_numbers() {
     assert_eq!(sparse[0].0, 0.0);
     assert_eq!(sparse.last().unwrap().0, path.t_final());
 
-    let mut end = 0.0;
-    let bounds: Vec<(f64, f64)> = path
-        .legs
-        .iter()
-        .map(|l| {
-            end += l.t_final();
-            (end, l.tip_bound())
-        })
-        .collect();
-    let svg = plan_figure(&PlanPlot {
-        title: "ur5e",
-        tip: &path.tip,
-        rbar: &bounds,
-        trajectory: &path.trajectory,
-        joints: planner.chain().joints(),
-        clearance: &clearance,
-        padding: plan.request.padding,
-    })
-    .unwrap();
+    let figure = planned_figure(&planner, path, plan.request.padding, "ur5e").unwrap();
+    assert_eq!(figure.clearance, clearance);
+    let svg = figure.svg;
     let texts = texts(&svg);
     for caption in [
         "tip position (base frame)",

@@ -54,25 +54,9 @@ pub enum Command {
     },
     /// Solve one problem and print its trajectory as JSON lines.
     Trajectory {
-        /// Initial position relative to the goal, comma-separated (n = 1..3).
-        #[arg(
-            long,
-            value_delimiter = ',',
-            allow_hyphen_values = true,
-            required = true
-        )]
-        w0: Vec<f64>,
-        /// Initial velocity, comma-separated.
-        #[arg(
-            long,
-            value_delimiter = ',',
-            allow_hyphen_values = true,
-            required = true
-        )]
-        z0: Vec<f64>,
-        /// Acceleration bound (> 0).
-        #[arg(long)]
-        rbar: f64,
+        /// The problem.
+        #[command(flatten)]
+        problem: ProblemArgs,
         /// Samples per second.
         #[arg(long, default_value_t = 2.0)]
         rate: f64,
@@ -288,25 +272,9 @@ pub enum PlotCommand {
     /// The minimum-time path in the plane of the motion with the control's
     /// direction marked (the paper's Fig. 1).
     Solve {
-        /// Initial position relative to the goal, comma-separated (n = 1..3).
-        #[arg(
-            long,
-            value_delimiter = ',',
-            allow_hyphen_values = true,
-            required = true
-        )]
-        w0: Vec<f64>,
-        /// Initial velocity, comma-separated.
-        #[arg(
-            long,
-            value_delimiter = ',',
-            allow_hyphen_values = true,
-            required = true
-        )]
-        z0: Vec<f64>,
-        /// Acceleration bound (> 0).
-        #[arg(long, allow_hyphen_values = true)]
-        rbar: f64,
+        /// The problem.
+        #[command(flatten)]
+        problem: ProblemArgs,
         /// Mark the control every this many seconds (default 0.5, as in the
         /// paper).
         #[arg(long, allow_hyphen_values = true, conflicts_with = "marks")]
@@ -375,6 +343,30 @@ pub enum RobotCommand {
         #[command(flatten)]
         load: LoadArgs,
     },
+}
+
+/// One minimum-time problem (`trajectory`, `plot solve`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct ProblemArgs {
+    /// Initial position relative to the goal, comma-separated (n = 1..3).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        required = true
+    )]
+    pub w0: Vec<f64>,
+    /// Initial velocity, comma-separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        required = true
+    )]
+    pub z0: Vec<f64>,
+    /// Acceleration bound (> 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub rbar: f64,
 }
 
 /// The robot and chain options shared by `fk`, `ik` and `move`.
@@ -584,14 +576,12 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
     match cli.command {
         Command::Solve { file, threads } => solve::run(file.as_deref(), threads),
         Command::Verify { file, threads } => solve::run_verify(file.as_deref(), threads),
-        Command::Trajectory { w0, z0, rbar, rate } => trajectory::run(&w0, &z0, rbar, rate),
+        Command::Trajectory { problem: p, rate } => trajectory::run(&p.w0, &p.z0, p.rbar, rate),
         Command::Bench { n, seed } => bench::run(n, seed),
         Command::Plot {
             command:
                 PlotCommand::Solve {
-                    w0,
-                    z0,
-                    rbar,
+                    problem: p,
                     every,
                     marks,
                     out,
@@ -601,7 +591,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                 (_, Some(n)) => crate::plot::Marks::Count(n),
                 (every, None) => crate::plot::Marks::Every(every.unwrap_or(0.5)),
             };
-            plot::solve(&w0, &z0, rbar, marks, out.as_deref())
+            plot::solve(&p.w0, &p.z0, p.rbar, marks, out.as_deref())
         }
         Command::Plot {
             command: PlotCommand::Plan { file, out },
