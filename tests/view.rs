@@ -248,6 +248,47 @@ fn bad_options_and_a_bad_start_are_rejected() {
     ));
 }
 
+#[test]
+fn drawn_surfaces_lie_on_the_collision_shapes() {
+    use parry3d_f64::math::Pose;
+    use parry3d_f64::shape::SharedShape;
+    use tangent::collision::adapter::{pose, vector};
+    let plan = PlanFile::read(&bundled("ur5e_plan.json")).unwrap();
+    let planner = plan.planner().unwrap();
+    let probe = SharedShape::ball(1e-12);
+    // Every obstacle's drawn vertex is on its shape (a cylinder's turn, a
+    // box's half sizes and every pose included); a half-space's square is
+    // on its boundary.
+    let scene = planner.scene();
+    for i in 0..scene.len() {
+        let t = scene.triangles(i, &Vector3::zeros(), 1.0);
+        assert!(!t.vertices.is_empty());
+        for v in &t.vertices {
+            let d = scene.distance_to(i, &Pose::from_translation(vector(&v.coords)), &probe);
+            assert!(d < 1e-9, "obstacle {i}: vertex {v} is {d} m off its shape");
+        }
+    }
+    // Every link's drawn vertex is on one of its parts (in the body frame).
+    let model = planner.model();
+    for (b, body) in model.bodies().iter().enumerate() {
+        let t = model.body_triangles(b);
+        assert!(!t.vertices.is_empty(), "{}", body.link);
+        for v in &t.vertices {
+            let at = Pose::from_translation(vector(&v.coords));
+            let d = body
+                .parts
+                .iter()
+                .map(|p| {
+                    parry3d_f64::query::distance(&pose(&p.offset), &*p.shape, &at, &*probe)
+                        .unwrap()
+                        .distance
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(d < 1e-9, "{}: vertex {v} is {d} m off its parts", body.link);
+        }
+    }
+}
+
 // ---- headless Chromium --------------------------------------------------
 
 /// Chromium, when installed; with `TANGENT_REQUIRE_CHROMIUM=1`, it must be.

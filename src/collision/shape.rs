@@ -139,7 +139,7 @@ pub fn mesh(
 pub struct Triangles {
     /// Vertices.
     pub vertices: Vec<nalgebra::Point3<f64>>,
-    /// Counter-clockwise (outward) vertex triples.
+    /// Vertex triples, in parry's winding.
     pub indices: Vec<[u32; 3]>,
 }
 
