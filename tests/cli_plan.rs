@@ -74,6 +74,9 @@ fn plan_finds_the_detour_and_writes_tip_and_joint_columns() {
     assert_eq!(report["samples"], 528);
     for leg in report["legs"].as_array().unwrap() {
         assert_eq!(leg["retimed"], true);
+        // Re-timed under the automatic cap, not the law's bound.
+        assert_eq!(leg["tip_bound"], 1000.0);
+        assert!(leg["rbar"].as_f64().unwrap() < 12.0);
         assert!(leg["T"].as_f64().unwrap() < leg["T_law"].as_f64().unwrap());
         let binding = leg["binding"].as_array().unwrap();
         if leg == &report["legs"][0] {

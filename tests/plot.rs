@@ -203,6 +203,13 @@ fn the_plan_figure_shows_the_planners_numbers() {
         .legs
         .iter()
         .all(|l| l.retimed.is_some() && l.tip_bound() == 1000.0));
+    // The README's peak of the re-timed tip's |a| (the joint limits bind).
+    let peak = path
+        .tip
+        .iter()
+        .map(|s| s.acceleration.norm())
+        .fold(0.0, f64::max);
+    assert_eq!((peak * 10.0).round() / 10.0, 29.4);
     assert!(texts
         .iter()
         .any(|t| t == "bound 1000 m/s^2 (off the scale)"));

@@ -55,6 +55,7 @@ fn report(result: &PlanResult, timing: TimingMode, csv: Option<&Path>, elapsed_m
         "T_law": path.map(|p| p.legs.iter().map(|l| l.plan.t_final()).sum::<f64>()),
         "legs": path.map_or(Vec::new(), |p| p.legs.iter().map(|l| json!({
             "goal": l.goal.as_slice(), "T": l.t_final(), "T_law": l.plan.t_final(), "rbar": l.rbar,
+            "tip_bound": l.tip_bound(),
             "retimed": l.retimed.is_some(),
             "binding": l.retimed.as_ref().map(|r| r.bindings().iter().map(|b| json!({
                 "constraint": b.constraint.kind(), "joint": b.constraint.joint().map(|j| names[j].clone()),
