@@ -157,9 +157,11 @@ pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Red
     };
     let z1 = b1.dot(&zh) / sz;
     // |perp| = |w_hat|^2 |z_hat_perp|: below COLINEAR_DATA of |z_hat| the
-    // data is solved as colinear (the minimum time differs from the 1-D one
-    // by the square of that angle, and the perpendicular velocity left is
-    // that angle times |z0|, both far inside the contract).
+    // data is solved as colinear. The minimum time differs from the 1-D one
+    // by the square of that angle (relative) off the 1-D switching curve,
+    // but linearly on it (about 2.1 times the angle for w = 0.4608,
+    // z = (-0.96, zp), rbar = 1), and the perpendicular velocity left is
+    // that angle times |z0|: all far inside the contract at 1e-15.
     if np == 0.0 || nzh == 0.0 || np <= crate::tolerances::COLINEAR_DATA * nwh * nwh * nzh {
         return line(b1, nw, z1);
     }
