@@ -4,6 +4,8 @@
 
 #![cfg(feature = "plot")]
 
+mod robots_common;
+
 use nalgebra::{Vector1, Vector2, Vector3};
 use tangent::format::plan::PlanFile;
 use tangent::plot::{plan_figure, plane_figure, planned_figure, Marks, PlanPlot, PlotError};
@@ -132,14 +134,7 @@ fn ur5e() -> (
     tangent::planner::Planner,
     tangent::planner::PlanResult,
 ) {
-    let plan = PlanFile::read(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/examples/scenes/ur5e_plan.json"
-    )))
-    .unwrap();
-    let planner = plan.planner().unwrap();
-    let result = planner.plan(&plan.request).unwrap();
-    (plan, planner, result)
+    robots_common::bundled_plan("ur5e_plan.json")
 }
 
 #[test]

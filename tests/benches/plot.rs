@@ -3,10 +3,12 @@
 //! every sample) and its HTML page (240 frames of forward kinematics and
 //! the shapes' triangles).
 
+#[path = "../robots_common/mod.rs"]
+mod robots_common;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector2;
 use std::hint::black_box;
-use tangent::format::plan::PlanFile;
 use tangent::plot::{plane_figure, planned_figure, Marks};
 use tangent::view::{plan_html, ViewOptions};
 
@@ -15,13 +17,7 @@ fn bench_plot(c: &mut Criterion) {
     c.bench_function("plot/figure_one", |b| {
         b.iter(|| plane_figure(black_box(&sol), Marks::Every(0.5)).unwrap())
     });
-    let plan = PlanFile::read(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/examples/scenes/ur5e_plan.json"
-    )))
-    .unwrap();
-    let planner = plan.planner().unwrap();
-    let result = planner.plan(&plan.request).unwrap();
+    let (plan, planner, result) = robots_common::bundled_plan("ur5e_plan.json");
     let path = result.path.as_ref().unwrap();
     c.bench_function("plot/ur5e_plan_figure", |b| {
         b.iter(|| planned_figure(&planner, black_box(path), 0.01, "ur5e").unwrap())

@@ -119,3 +119,20 @@ pub fn scattered_scene(
     }
     Scene::new(obstacles, MeshMode::ConvexHull).unwrap()
 }
+
+/// The bundled plan file `examples/scenes/NAME`, its planner and its plan.
+pub fn bundled_plan(
+    name: &str,
+) -> (
+    tangent::format::plan::PlanFile,
+    tangent::planner::Planner,
+    tangent::planner::PlanResult,
+) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/scenes")
+        .join(name);
+    let plan = tangent::format::plan::PlanFile::read(&path).unwrap();
+    let planner = plan.planner().unwrap();
+    let result = planner.plan(&plan.request).unwrap();
+    (plan, planner, result)
+}
