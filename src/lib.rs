@@ -19,7 +19,7 @@
 //!
 //! ```
 //! use nalgebra::Vector3;
-//! tangent::warm_up(); // optional: build the start tables now, not on the first solve
+//! tangent::warm_up(); // optional: page the compiled-in start tables in before the first solve
 //! let w0 = Vector3::new(0.4, -0.2, 0.1); // position relative to the goal (m)
 //! let z0 = Vector3::new(0.0, 0.5, 0.0); // velocity (m/s)
 //! let sol = tangent::solve(&w0, &z0, 2.0).unwrap(); // |a| <= 2 m/s^2

@@ -245,9 +245,10 @@ impl<const N: usize> Solution<N> {
     }
 }
 
-/// Builds the solver's start tables (about 30 ms, once per process) so that
-/// the first [`solve`] is as fast as the others; call it at start-up in
-/// real-time code. Solving without it is correct, the first call is slower.
+/// Touches the solver's start tables so that their pages are resident
+/// before a time-critical first solve. Nothing is built: the tables are
+/// compiled into the library, and solving without this call is as fast
+/// apart from the page faults.
 pub fn warm_up() {
     table::warm_up();
 }

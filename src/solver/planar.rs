@@ -333,6 +333,7 @@ fn noise(ev: &Eval, shape: Shape, gd_norm: f64) -> f64 {
 }
 
 /// One Newton step from `shape` (no line search), for building the table.
+#[cfg(test)]
 pub(crate) fn newton_step(g_d: C64, shape: Shape) -> Option<Shape> {
     let ev = eval(shape);
     let (sx, se) = shape_step(ev.dg[0] / ev.g, ev.dg[1] / ev.g, log_ratio(ev.g / g_d))?;

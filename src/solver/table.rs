@@ -9,12 +9,16 @@
 //! and the last row is used. Only `theta in [0, pi]` is stored (the planar
 //! reduction makes `Im J >= 0`); the other half follows by reflection.
 //!
-//! The table is built on first use by Newton with continuation from seeds of
-//! the forward map (a few milliseconds) and is then read-only.
+//! The tables are `const` data compiled into the library
+//! (`start_table.bin`, `edge_table.bin`: little-endian `f64` pairs), so the
+//! first solve is as fast as the others. They are the output of the builder
+//! kept here, which solves every node by Newton with continuation from seeds
+//! of the forward map; the test `embedded_tables_are_the_builders_output`
+//! rebuilds them and compares (`TANGENT_REGENERATE_TABLES=1` rewrites them).
 
+use super::planar::Shape;
 #[cfg(test)]
-use super::planar::newton;
-use super::planar::{eval, newton_limited, newton_step, Limits, Shape};
+use super::planar::{eval, newton, newton_limited, newton_step, Limits};
 use nalgebra::Complex;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
@@ -25,6 +29,7 @@ const RHO_MAX: f64 = 12.0;
 const RHO_STEP: f64 = 0.03125;
 /// Row spacing of the coarse table solved node by node, from which the fine
 /// one is interpolated and corrected by one Newton step.
+#[cfg(test)]
 const RHO_STEP_COARSE: f64 = 0.25;
 
 const fn rows(step: f64) -> usize {
@@ -34,45 +39,101 @@ const N_THETA: usize = 65;
 const THETA_STEP: f64 = PI / (N_THETA - 1) as f64;
 
 /// Newton limits for table nodes: a start needs no more than 1e-10.
+#[cfg(test)]
 const BUILD: Limits = Limits {
     iterations: 10,
     backtracks: 8,
     target: 1e-10,
 };
 
+/// Where a table's `f64` pairs live: the embedded bytes, or (when building)
+/// a vector.
+pub(crate) trait Pairs {
+    /// Pair `k`.
+    fn pair(&self, k: usize) -> [f64; 2];
+    /// Number of pairs.
+    fn pairs(&self) -> usize;
+}
+
+impl Pairs for &'static [u8] {
+    #[inline]
+    fn pair(&self, k: usize) -> [f64; 2] {
+        let b = &self[16 * k..16 * k + 16];
+        let f = |i: usize| {
+            let mut x = [0u8; 8];
+            x.copy_from_slice(&b[i..i + 8]);
+            f64::from_le_bytes(x)
+        };
+        [f(0), f(8)]
+    }
+    #[inline]
+    fn pairs(&self) -> usize {
+        self.len() / 16
+    }
+}
+
+impl Pairs for Vec<[f64; 2]> {
+    #[inline]
+    fn pair(&self, k: usize) -> [f64; 2] {
+        self[k]
+    }
+    #[inline]
+    fn pairs(&self) -> usize {
+        self.len()
+    }
+}
+
 /// The tabulated inverse map.
-pub(crate) struct Table {
+pub(crate) struct Table<S> {
     /// `node[i * N_THETA + j] = (xi, eta)` at `rho_i`, `theta_j`.
-    node: Vec<[f64; 2]>,
+    node: S,
     /// Row spacing.
     rho_step: f64,
     /// Number of rows.
     n_rho: usize,
 }
 
-static TABLE: OnceLock<Table> = OnceLock::new();
+/// The start table, as built by [`Table::build`].
+static TABLE: Table<&'static [u8]> = Table {
+    node: include_bytes!("start_table.bin"),
+    rho_step: RHO_STEP,
+    n_rho: rows(RHO_STEP),
+};
 
 /// Chart of the constant-control edge `y -> 2 pi` (small smooth rotation of
 /// the control), where the table's `theta` packs the whole edge into a
 /// window of width `O(|G|)` about `pi/2`. To first order in `2 pi - y`,
 /// `|G| = m(xi) (2 pi - y)` and `kappa = Re G / |G|^2 = kappa(xi)` does not
 /// depend on `y`; `kappa` decreases from `+inf` (`xi -> -inf`) to about 0.75.
-struct Edge {
-    kappa: Vec<f64>,
-    m: Vec<f64>,
+/// Pairs `(kappa, m)` at `xi = EDGE_XI_MIN + k EDGE_XI_STEP`.
+struct Edge<S> {
+    node: S,
 }
 
 const EDGE_XI_MIN: f64 = -16.0;
 const EDGE_XI_STEP: f64 = 0.0625;
+#[cfg(test)]
 const EDGE_N: usize = 513;
 /// The edge is sampled where `|G|` is about this: small enough for the
 /// first-order chart, large enough that `Re G ~ |G|^2` is not rounding noise.
+#[cfg(test)]
 const EDGE_G: f64 = 3e-5;
 
-static EDGE: OnceLock<Edge> = OnceLock::new();
+/// The edge chart, as built by [`Edge::build`].
+static EDGE: Edge<&'static [u8]> = Edge {
+    node: include_bytes!("edge_table.bin"),
+};
 
-fn edge() -> &'static Edge {
-    EDGE.get_or_init(|| {
+impl<S: Pairs> Edge<S> {
+    #[inline]
+    fn kappa(&self, k: usize) -> f64 {
+        self.node.pair(k)[0]
+    }
+}
+
+#[cfg(test)]
+impl Edge<Vec<[f64; 2]>> {
+    fn build() -> Self {
         let at = |xi: f64, gap: f64| {
             eval(Shape {
                 xi,
@@ -80,7 +141,7 @@ fn edge() -> &'static Edge {
             })
             .g
         };
-        let (mut kappa, mut m) = (Vec::with_capacity(EDGE_N), Vec::with_capacity(EDGE_N));
+        let mut node: Vec<[f64; 2]> = Vec::with_capacity(EDGE_N);
         for k in 0..EDGE_N {
             let xi = EDGE_XI_MIN + k as f64 * EDGE_XI_STEP;
             let m0 = at(xi, 1e-3).norm() / 1e-3;
@@ -88,14 +149,13 @@ fn edge() -> &'static Edge {
             let g = at(xi, gap);
             let kk = g.re / g.norm_sqr();
             // Far out on the edge, rounding takes over and kappa stops decreasing: stop there.
-            if kappa.last().is_some_and(|&last| !(kk < last)) {
+            if node.last().is_some_and(|last| !(kk < last[0])) {
                 break;
             }
-            kappa.push(kk);
-            m.push(g.norm() / gap);
+            node.push([kk, g.norm() / gap]);
         }
-        Edge { kappa, m }
-    })
+        Edge { node }
+    }
 }
 
 /// Linearization of `B` about its zero `P* = (-(2 + sqrt 2), 0)` (bang-bang
@@ -157,16 +217,27 @@ pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
         return None;
     }
     let kappa = g.re / (gn * gn);
-    let e = edge();
-    let last = e.kappa.len() - 1;
-    if !(kappa > e.kappa[last]) {
+    let e = &EDGE;
+    let last = e.node.pairs() - 1;
+    if !(kappa > e.kappa(last)) {
         return None;
     }
-    // kappa decreases along xi: binary search for the bracketing nodes.
-    let k = e.kappa.partition_point(|&v| v > kappa).clamp(1, last);
-    let t = ((e.kappa[k - 1] - kappa) / (e.kappa[k - 1] - e.kappa[k])).clamp(0.0, 1.0);
+    // kappa decreases along xi: binary search for the first node at or
+    // below it, which the node before brackets.
+    let (mut lo, mut hi) = (0, last);
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if e.kappa(mid) > kappa {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    let k = lo.clamp(1, last);
+    let ([k0, m0], [k1, m1]) = (e.node.pair(k - 1), e.node.pair(k));
+    let t = ((k0 - kappa) / (k0 - k1)).clamp(0.0, 1.0);
     let xi = EDGE_XI_MIN + (k as f64 - 1.0 + t) * EDGE_XI_STEP;
-    let m = e.m[k - 1] + t * (e.m[k] - e.m[k - 1]);
+    let m = m0 + t * (m1 - m0);
     let gap = gn / m; // 2 pi - y
     if !(gap < 0.5) {
         return None;
@@ -179,21 +250,23 @@ pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
     })
 }
 
-/// The shared table, built on first use.
-pub(crate) fn get() -> &'static Table {
-    TABLE.get_or_init(Table::build)
-}
-
-/// Builds every table now (they are otherwise built on first use).
+/// Reads every table once, so that their pages are resident (they are
+/// compiled in; nothing is built).
 pub(crate) fn warm_up() {
-    let _ = get();
-    let _ = edge();
+    let mut sum = 0.0;
+    for k in (0..TABLE.node.pairs()).step_by(256) {
+        sum += TABLE.node.pair(k)[0];
+    }
+    for k in 0..EDGE.node.pairs() {
+        sum += EDGE.node.pair(k)[0];
+    }
+    std::hint::black_box(sum);
 }
 
 /// Newton start for data with `G = J_data + sqrt 2`.
 #[inline]
 pub(crate) fn start(g: Complex<f64>) -> Shape {
-    let t = get();
+    let t = &TABLE;
     let rho = 0.5 * g.norm_sqr().ln();
     let theta = g.im.atan2(g.re);
     let (theta, flip) = if theta < 0.0 {
@@ -222,10 +295,10 @@ fn catmull_rom(p: [f64; 4], t: f64) -> f64 {
         + (-p[0] + 3.0 * p[1] - 3.0 * p[2] + p[3]) * t3)
 }
 
-impl Table {
+impl<S: Pairs> Table<S> {
     #[inline]
     fn at(&self, i: usize, j: usize) -> [f64; 2] {
-        self.node[i * N_THETA + j]
+        self.node.pair(i * N_THETA + j)
     }
 
     fn interpolate(&self, rho: f64, theta: f64) -> Shape {
@@ -279,7 +352,10 @@ impl Table {
             catmull_rom([a[1], b[1], c[1], d[1]], t),
         ]
     }
+}
 
+#[cfg(test)]
+impl Table<Vec<[f64; 2]>> {
     fn target(rho_step: f64, i: usize, j: usize) -> Complex<f64> {
         let rho = RHO_MIN + i as f64 * rho_step;
         Complex::from_polar(rho.exp(), j as f64 * THETA_STEP)
@@ -287,7 +363,7 @@ impl Table {
 
     /// The fine table: the coarse one interpolated at each node and corrected
     /// by one Newton step (an error of the order of the coarse miss squared).
-    fn build() -> Table {
+    fn build() -> Self {
         let coarse = Table::build_coarse(RHO_STEP_COARSE);
         let n_rho = rows(RHO_STEP);
         let mut node = Vec::with_capacity(n_rho * N_THETA);
@@ -309,7 +385,7 @@ impl Table {
         }
     }
 
-    fn build_coarse(rho_step: f64) -> Table {
+    fn build_coarse(rho_step: f64) -> Self {
         let n_rho = rows(rho_step);
         let n = n_rho * N_THETA;
         // Seeds from the forward map over the half strip y in [pi, 2 pi).
@@ -427,9 +503,11 @@ impl Table {
             n_rho,
         }
     }
+}
 
+#[cfg(test)]
+impl<S: Pairs> Table<S> {
     /// Unsolved nodes away from the collapsed corner (for tests).
-    #[cfg(test)]
     fn unsolved_outside_corner(&self) -> usize {
         (0..self.n_rho * N_THETA)
             .filter(|&k| {
@@ -439,10 +517,10 @@ impl Table {
                 let corner = rho < -4.0 && (theta - PI / 2.0).abs() < 0.3;
                 !corner
                     && !newton(
-                        Table::target(self.rho_step, i, j),
+                        Table::<Vec<[f64; 2]>>::target(self.rho_step, i, j),
                         Shape {
-                            xi: self.node[k][0],
-                            eta: self.node[k][1],
+                            xi: self.node.pair(k)[0],
+                            eta: self.node.pair(k)[1],
                         },
                     )
                     .converged
@@ -451,15 +529,14 @@ impl Table {
     }
 
     /// Nodes that the build could not solve (for tests).
-    #[cfg(test)]
     fn unsolved(&self) -> usize {
         (0..self.n_rho * N_THETA)
             .filter(|&k| {
                 let c = newton(
-                    Table::target(self.rho_step, k / N_THETA, k % N_THETA),
+                    Table::<Vec<[f64; 2]>>::target(self.rho_step, k / N_THETA, k % N_THETA),
                     Shape {
-                        xi: self.node[k][0],
-                        eta: self.node[k][1],
+                        xi: self.node.pair(k)[0],
+                        eta: self.node.pair(k)[1],
                     },
                 );
                 !c.converged
@@ -474,21 +551,88 @@ mod tests {
 
     #[test]
     fn every_node_is_a_solution() {
-        let t = std::time::Instant::now();
-        let table = get();
-        eprintln!("table built in {:?}", t.elapsed());
+        let table = &TABLE;
+        assert_eq!(table.node.pairs(), rows(RHO_STEP) * N_THETA);
         // A handful of nodes in the corner theta ~ pi/2, rho -> -inf (the
         // collapsed switching-surface set) do not converge; they take a
         // neighbour's value.
         let unsolved = table.unsolved();
         let corner = table.unsolved_outside_corner();
-        eprintln!("{corner} unsolved outside the corner");
         let n = table.n_rho * N_THETA;
-        eprintln!("{unsolved} of {n} nodes unsolved");
+        eprintln!("{unsolved} of {n} nodes unsolved, {corner} outside the corner");
         assert!(unsolved * 200 < n, "{unsolved} unsolved nodes");
         assert!(
             corner * 2000 < n,
             "{corner} unsolved nodes outside the corner"
         );
+    }
+
+    fn to_bytes(pairs: &[[f64; 2]]) -> Vec<u8> {
+        pairs
+            .iter()
+            .flat_map(|p| p.iter().flat_map(|x| x.to_le_bytes()))
+            .collect()
+    }
+
+    /// The largest difference between the embedded pairs and `built`, or
+    /// infinity when their counts differ.
+    fn largest_difference(embedded: &'static [u8], built: &[[f64; 2]]) -> f64 {
+        if embedded.pairs() != built.len() {
+            return f64::INFINITY;
+        }
+        built
+            .iter()
+            .enumerate()
+            .map(|(k, b)| {
+                let e = embedded.pair(k);
+                (e[0] - b[0]).abs().max((e[1] - b[1]).abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The embedded tables are what the builder makes on this machine. They
+    /// are starts for Newton, so the last bits may differ where the
+    /// platform's `exp` and `ln` round differently: allowed to 1e-9 (the
+    /// start table's own error is about 1e-5), a wrong or stale file is off
+    /// by far more. With `TANGENT_REGENERATE_TABLES=1` the files are
+    /// rewritten; on a mismatch the fresh ones are written beside them as
+    /// `.new`.
+    #[test]
+    fn embedded_tables_are_the_builders_output() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/solver");
+        let t0 = std::time::Instant::now();
+        let start = Table::build();
+        let edge = Edge::build();
+        eprintln!("tables built in {:?}", t0.elapsed());
+        let regenerate = std::env::var_os("TANGENT_REGENERATE_TABLES").is_some();
+        for (name, embedded, built) in [
+            ("start_table.bin", TABLE.node, &start.node),
+            ("edge_table.bin", EDGE.node, &edge.node),
+        ] {
+            let off = largest_difference(embedded, built);
+            let path = dir.join(name);
+            if regenerate {
+                std::fs::write(&path, to_bytes(built)).expect("write the table");
+                continue;
+            }
+            if !(off <= 1e-9) {
+                let new = path.with_extension("bin.new");
+                std::fs::write(&new, to_bytes(built)).expect("write the fresh table");
+                panic!(
+                    "{name} differs from the builder's output by {off:e}; fresh copy in {new:?}"
+                );
+            }
+        }
+    }
+
+    /// The comparison above fails on a table that is off.
+    #[test]
+    fn a_perturbed_table_is_caught() {
+        let mut built: Vec<[f64; 2]> = (0..EDGE.node.pairs()).map(|k| EDGE.node.pair(k)).collect();
+        assert_eq!(largest_difference(EDGE.node, &built), 0.0);
+        built[17][1] += 1e-6;
+        assert!(largest_difference(EDGE.node, &built) > 1e-9);
+        built.pop();
+        assert_eq!(largest_difference(EDGE.node, &built), f64::INFINITY);
     }
 }
