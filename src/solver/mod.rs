@@ -3,7 +3,7 @@
 //! [`solve`] reduces the data to the plane of `w0` and `z0` ([`crate::plane`]),
 //! scales to `rbar = 1`, and dispatches on the span: rest, the 1-D bang-bang
 //! case ([`one_d`]), or the planar case ([`planar`]: two unknowns, Newton from
-//! a tabulated start). The result is a [`Solution`]: the minimum time, the
+//! a fitted or tabulated start). The result is a [`Solution`]: the minimum time, the
 //! plane, the bilinear tangent law and a closed-form trajectory.
 //!
 //! [`paper`] holds the paper's own method (five equations, continuation),
@@ -14,6 +14,7 @@ pub mod integrals;
 pub mod one_d;
 pub mod paper;
 pub mod planar;
+mod start_fit;
 pub(crate) mod table;
 
 use crate::error::{InputError, SolveError};

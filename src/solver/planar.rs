@@ -363,9 +363,28 @@ fn shape_step(c0: C64, c1: C64, r: C64) -> Option<(f64, f64)> {
     ))
 }
 
-/// Solves the shape equations with the tabulated start.
+/// Solves the shape equations from the fitted start where there is one
+/// ([`super::start_fit`]), else from the table's.
 pub(crate) fn solve_shape(g_d: C64) -> Converged {
-    let mut start = table::pole_start(g_d).unwrap_or_else(|| table::start(g_d));
+    solve_shape_with(g_d, true)
+}
+
+/// [`solve_shape`] from the table's start only (the fit's builder).
+#[cfg(test)]
+pub(crate) fn solve_shape_from_table(g_d: C64) -> Converged {
+    solve_shape_with(g_d, false)
+}
+
+fn solve_shape_with(g_d: C64, fitted: bool) -> Converged {
+    let n2 = g_d.norm_sqr();
+    let (norm, rho) = (n2.sqrt(), 0.5 * n2.ln());
+    let mut start = table::pole_start(g_d)
+        .or_else(|| {
+            fitted
+                .then(|| super::start_fit::start(g_d, norm, rho))
+                .flatten()
+        })
+        .unwrap_or_else(|| table::start(g_d));
     if let Some(edge) = table::edge_start(g_d) {
         // Near the switching surface both charts offer a start: take the one
         // with the smaller residual.

@@ -263,26 +263,50 @@ pub(crate) fn warm_up() {
     std::hint::black_box(sum);
 }
 
+/// `G` in the tables' coordinates: `(rho, theta) = (ln|G|, |arg G|)` and
+/// whether `arg G < 0` (the start is then reflected, `eta -> -eta`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Polar {
+    pub rho: f64,
+    pub theta: f64,
+    pub flip: bool,
+}
+
+impl Polar {
+    #[inline]
+    pub(crate) fn of(g: Complex<f64>) -> Polar {
+        let theta = g.im.atan2(g.re);
+        Polar {
+            rho: 0.5 * g.norm_sqr().ln(),
+            theta: theta.abs(),
+            flip: theta < 0.0,
+        }
+    }
+
+    /// A start for the upper half reflected to this `G`'s half.
+    #[inline]
+    pub(crate) fn reflect(&self, s: Shape) -> Shape {
+        if self.flip {
+            Shape {
+                xi: s.xi,
+                eta: -s.eta,
+            }
+        } else {
+            s
+        }
+    }
+}
+
 /// Newton start for data with `G = J_data + sqrt 2`.
 #[inline]
 pub(crate) fn start(g: Complex<f64>) -> Shape {
-    let t = &TABLE;
-    let rho = 0.5 * g.norm_sqr().ln();
-    let theta = g.im.atan2(g.re);
-    let (theta, flip) = if theta < 0.0 {
-        (-theta, true)
-    } else {
-        (theta, false)
-    };
-    let s = t.interpolate(rho, theta);
-    if flip {
-        Shape {
-            xi: s.xi,
-            eta: -s.eta,
-        }
-    } else {
-        s
-    }
+    start_polar(Polar::of(g))
+}
+
+/// [`start`] from the polar coordinates.
+#[inline]
+pub(crate) fn start_polar(p: Polar) -> Shape {
+    p.reflect(TABLE.interpolate(p.rho, p.theta))
 }
 
 #[inline]
