@@ -80,15 +80,25 @@ pub(crate) fn diff_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
 
 /// Power of two bringing the largest component of `v` near 1 (exact scaling).
 #[inline]
-fn unit_scale<const N: usize>(v: &SVector<f64, N>) -> f64 {
-    let m = v.amax();
+fn unit_scale<const N: usize>(v: &SVector<f64, N>) -> (f64, f64) {
+    pow2_scale(v.amax())
+}
+
+/// The power of two `s` that brings `m >= 0` near 1, and `1 / s` (both
+/// exact, so that multiplying by either is exact scaling and the divisions
+/// by `s` are multiplications).
+#[inline]
+fn pow2_scale(m: f64) -> (f64, f64) {
     if m == 0.0 || !m.is_finite() {
-        return 1.0;
+        return (1.0, 1.0);
     }
     // The binary exponent of m, read from its bits (subnormals count as the
     // smallest normal exponent; their scaling is then by 2^1022, still exact).
     let e = (((m.to_bits() >> 52) & 0x7ff) as i32 - 1023).clamp(-1022, 1022);
-    f64::from_bits(((1023 - e) as u64) << 52)
+    (
+        f64::from_bits(((1023 - e) as u64) << 52),
+        f64::from_bits(((1023 + e) as u64) << 52),
+    )
 }
 
 /// Unit vector orthogonal to the unit vector `b` (zero for n = 1).
@@ -105,7 +115,7 @@ fn orthogonal<const N: usize>(b: &SVector<f64, N>) -> SVector<f64, N> {
 
 /// Reduces `(w0, z0)` (finite) to the plane.
 pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Reduction<N> {
-    let (sw, sz) = (unit_scale(w0), unit_scale(z0));
+    let ((sw, inv_sw), (sz, inv_sz)) = (unit_scale(w0), unit_scale(z0));
     let (wh, zh) = (w0 * sw, z0 * sz);
     let (nwh, nzh) = (wh.norm(), zh.norm());
     let line = |b1: SVector<f64, N>, w: f64, z: f64| {
@@ -133,10 +143,10 @@ pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Red
         };
     }
     if nwh == 0.0 {
-        return line(zh / nzh, 0.0, nzh / sz);
+        return line(zh / nzh, 0.0, nzh * inv_sz);
     }
     let b1 = wh / nwh;
-    let nw = nwh / sw;
+    let nw = nwh * inv_sw;
     // perp = |w|^2 z - (w.z) w = sum_j w_j (z_i w_j - w_i z_j), on the scaled copies.
     let mut perp = SVector::<f64, N>::zeros();
     for i in 0..N {
@@ -149,13 +159,9 @@ pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Red
         perp[i] = acc;
     }
     // Scaled norm: the perpendicular part may be far below sqrt(MIN_POSITIVE).
-    let pmax = perp.amax();
-    let np = if pmax > 0.0 {
-        pmax * (perp / pmax).norm()
-    } else {
-        0.0
-    };
-    let z1 = b1.dot(&zh) / sz;
+    let (sp, inv_sp) = pow2_scale(perp.amax());
+    let np = (perp * sp).norm() * inv_sp;
+    let z1 = b1.dot(&zh) * inv_sz;
     // |perp| = |w_hat|^2 |z_hat_perp|: below COLINEAR_DATA of |z_hat| the
     // data is solved as colinear. The minimum time differs from the 1-D one
     // by the square of that angle (relative) off the 1-D switching curve,
@@ -165,7 +171,7 @@ pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Red
     if np == 0.0 || nzh == 0.0 || np <= crate::tolerances::COLINEAR_DATA * nwh * nwh * nzh {
         return line(b1, nw, z1);
     }
-    let z2 = np / (nwh * nwh) / sz;
+    let z2 = np / (nwh * nwh) * inv_sz;
     let mut tau = SMatrix::<f64, 2, N>::zeros();
     tau.set_row(0, &b1.transpose());
     tau.set_row(1, &(perp / np).transpose());

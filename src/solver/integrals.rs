@@ -111,11 +111,12 @@ impl Line {
                 d: 0.0,
             };
         }
+        let inv_a = 1.0 / a;
         Line {
             p,
             a,
-            x0: p[0] / a,
-            d: p[1] / a,
+            x0: p[0] * inv_a,
+            d: p[1] * inv_a,
         }
     }
 
@@ -161,11 +162,12 @@ impl Line {
         } else {
             (d * delta, d * d * delta)
         };
-        let inv_a2 = 1.0 / (a * a);
+        let inv_a = 1.0 / a;
+        let inv_a2 = inv_a * inv_a;
         // Int_0^s u, in (n, t) coordinates.
         let we_m1 = a * s * (xe + x0) / (we + 1.0); // We - 1 without cancellation
-        let m0n = d_delta / a;
-        let m0t = we_m1 / a;
+        let m0n = d_delta * inv_a;
+        let m0t = we_m1 * inv_a;
         // Int_0^s sigma u = (1/a^2) Int (X - X0) u dX.
         let m1n = if d == 0.0 {
             0.0
@@ -265,32 +267,35 @@ impl Line {
         let (x1, w1, delta, d_delta, dd_delta) = (c.xe, c.we, c.delta, c.d_delta, c.dd_delta);
         // Antiderivative differences [F_k] over [X0, X1], F_k = Int X^k / W^3,
         // kept finite by folding the factor d^2 in where F0 would blow up.
-        let f1 = 1.0 - 1.0 / w1; // [-1/W]
-        let xw = x1 / w1 - x0; // [X/W]
+        let inv_w1 = 1.0 / w1;
+        let f1 = 1.0 - inv_w1; // [-1/W]
+        let xw = x1 * inv_w1 - x0; // [X/W]
         let d2f0 = xw; // d^2 [F0]
         let d2f1 = d * d * f1;
         let f2 = delta - xw;
         let d2f2 = dd_delta - d * d * xw;
-        let f3 = w1 + d * d / w1 - 1.0 - d * d;
+        let f3 = w1 + d * d * inv_w1 - 1.0 - d * d;
         let f4 = 0.5 * (x1 * w1 - x0) - 1.5 * dd_delta + d * d * xw;
-        let (a2, a3) = (a * a, a * a * a);
+        let inv_a = 1.0 / a;
+        let inv_a2 = inv_a * inv_a;
+        let inv_a3 = inv_a2 * inv_a;
         // tt_A = d^2 / (W1 (W1 + 1 + a X0)) in a cancellation-free form.
         let tt_a = if x0 * x1 < 0.0 {
             1.0 / (w1 * ((1.0 + x1 * x1) / (w1 - x0 * x1) + 1.0))
         } else {
             d * d / (w1 * (w1 + d * d + x0 * x1))
         };
-        let nt_a = -(d_delta - d * a / w1) / a2;
-        let nn_a = (w1 + (1.0 + a * x0) / w1 - 2.0 - x0 * delta) / a2;
+        let nt_a = -(d_delta - d * a * inv_w1) * inv_a2;
+        let nn_a = (w1 + (1.0 + a * x0) * inv_w1 - 2.0 - x0 * delta) * inv_a2;
         let nn_a = if d == 0.0 && !nn_a.is_finite() {
             0.0
         } else {
             nn_a
         };
-        let tt_c = (d2f2 - 2.0 * x0 * d2f1 + x0 * x0 * d2f0) / a3;
-        let nt_c = -d * (f3 - 2.0 * x0 * f2 + x0 * x0 * f1) / a3;
+        let tt_c = (d2f2 - 2.0 * x0 * d2f1 + x0 * x0 * d2f0) * inv_a3;
+        let nt_c = -d * (f3 - 2.0 * x0 * f2 + x0 * x0 * f1) * inv_a3;
         let nt_c = if d == 0.0 { 0.0 } else { nt_c };
-        let nn_c = (f4 - 2.0 * x0 * f3 + x0 * x0 * f2) / a3;
+        let nn_c = (f4 - 2.0 * x0 * f3 + x0 * x0 * f2) * inv_a3;
         let nn_c = if d == 0.0 && !nn_c.is_finite() {
             0.0
         } else {

@@ -128,15 +128,16 @@ pub(crate) fn eval(shape: Shape) -> Eval {
     let b = cx(m.b);
     let nb2 = b.norm_sqr();
     let nb = nb2.sqrt();
-    // |B|^(-3/2)
     let k = 1.0 / (nb * nb.sqrt()); // |B|^(-3/2)
     let j = -a * b.conj() * k;
+    // -1.5 / |B|^2 = -1.5 k^2 |B|
+    let c = -1.5 * (k * k) * nb;
     let mut dj = [C64::new(0.0, 0.0); 2];
     for (col, djc) in dj.iter_mut().enumerate() {
         let da = C64::new(m.da[0][col], m.da[1][col]);
         let db = C64::new(m.db[0][col], m.db[1][col]);
         let bdb = b.re * db.re + b.im * db.im;
-        *djc = -(da * b.conj() + a * db.conj()) * k + j * (-1.5 * bdb / nb2);
+        *djc = -(da * b.conj() + a * db.conj()) * k + j * (c * bdb);
     }
     // dP/dxi = f, dP/dy = i f.
     let (f, dy_deta) = (geo.f, geo.dy_deta);

@@ -29,7 +29,7 @@
 //! (`TANGENT_REGENERATE_TABLES=1` rewrites the file).
 
 use super::planar::Shape;
-use super::table::Pairs;
+use super::table::{pairs_of, Aligned};
 use nalgebra::Complex;
 #[cfg(test)]
 use std::f64::consts::PI;
@@ -63,7 +63,9 @@ const CELLS: usize = MAIN_CELLS + FIT_ROWS * EDGE_SUB;
 #[cfg(test)]
 const FIT_RESIDUAL: f64 = 5e-10;
 
-static FIT: &[u8] = include_bytes!("start_fit.bin");
+const FIT_BYTES: &Aligned<[u8]> = &Aligned(*include_bytes!("start_fit.bin"));
+
+static FIT: &[[f64; 2]] = pairs_of(FIT_BYTES);
 
 /// `T_0(x) .. T_DEGREE(x)`.
 #[inline]
@@ -175,10 +177,11 @@ pub(crate) fn start(g: Complex<f64>, norm: f64, rho: f64) -> Option<Shape> {
     let col = column(g, norm);
     let (cell, x, y) = locate(rho, col)?;
     let base = cell * TERMS * TERMS;
-    if FIT.pair(base)[0].is_nan() {
+    let coef: &[[f64; 2]; TERMS * TERMS] = FIT.get(base..base + TERMS * TERMS)?.try_into().ok()?;
+    if coef[0][0].is_nan() {
         return None;
     }
-    let s = unknowns(cell, sum(|k| FIT.pair(base + k), x, y), col);
+    let s = unknowns(cell, sum(|k| coef[k], x, y), col);
     Some(Shape {
         xi: s.xi,
         eta: if g.im < 0.0 { -s.eta } else { s.eta },
@@ -274,9 +277,9 @@ pub(crate) mod build {
     }
 
     /// Cells with a fit.
-    pub(crate) fn kept(fit: &impl Pairs) -> usize {
+    pub(crate) fn kept(fit: &[[f64; 2]]) -> usize {
         (0..CELLS)
-            .filter(|k| !fit.pair(k * TERMS * TERMS)[0].is_nan())
+            .filter(|k| !fit[k * TERMS * TERMS][0].is_nan())
             .count()
     }
 }
@@ -308,9 +311,9 @@ mod tests {
         }
         // Kept cells agree to 1e-9 (the platform's exp and ln may round
         // differently), and the same cells are kept.
-        let same = FIT.pairs() == built.len()
+        let same = FIT.len() == built.len()
             && built.iter().enumerate().all(|(k, b)| {
-                let e = FIT.pair(k);
+                let e = FIT[k];
                 (e[0].is_nan() && b[0].is_nan())
                     || ((e[0] - b[0]).abs() <= 1e-9 && (e[1] - b[1]).abs() <= 1e-9)
             });
@@ -329,15 +332,16 @@ mod tests {
         let mut cells = 0;
         for k in 0..n {
             let base = k * TERMS * TERMS;
-            if FIT.pair(base)[0].is_nan() {
+            if FIT[base][0].is_nan() {
                 continue;
             }
             cells += 1;
-            let coef: Vec<[f64; 2]> = (0..TERMS * TERMS).map(|c| FIT.pair(base + c)).collect();
+            let coef: Vec<[f64; 2]> = (0..TERMS * TERMS).map(|c| FIT[base + c]).collect();
             worst = worst.max(sampled_residual(k, &coef, 32, 99));
         }
         eprintln!("{cells} kept cells, worst fresh residual {worst:e}");
-        assert!(cells * 2 > n, "only {cells} of {n} cells kept");
+        // The README's figure.
+        assert_eq!(cells, 1150, "kept cells of {n}");
         assert!(worst < 2e-9, "{worst:e}");
     }
 
@@ -345,10 +349,10 @@ mod tests {
     #[test]
     fn a_disturbed_fit_is_caught() {
         let k = (0..CELLS)
-            .find(|k| !FIT.pair(k * TERMS * TERMS)[0].is_nan())
+            .find(|k| !FIT[k * TERMS * TERMS][0].is_nan())
             .expect("a kept cell");
         let mut coef: Vec<[f64; 2]> = (0..TERMS * TERMS)
-            .map(|c| FIT.pair(k * TERMS * TERMS + c))
+            .map(|c| FIT[k * TERMS * TERMS + c])
             .collect();
         assert!(sampled_residual(k, &coef, 16, 5) < FIT_RESIDUAL);
         coef[TERMS + 1][0] += 1e-6;
@@ -398,6 +402,6 @@ mod tests {
             })
             .count();
         eprintln!("{inside} of {} bench cases start from the fit", cases.len());
-        assert!(inside * 1000 >= cases.len() * 995, "{inside}");
+        assert!(inside * 1000 >= cases.len() * 997, "{inside}");
     }
 }

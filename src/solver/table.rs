@@ -46,41 +46,21 @@ const BUILD: Limits = Limits {
     target: 1e-10,
 };
 
-/// Where a table's `f64` pairs live: the embedded bytes, or (when building)
-/// a vector.
-pub(crate) trait Pairs {
-    /// Pair `k`.
-    fn pair(&self, k: usize) -> [f64; 2];
-    /// Number of pairs.
-    fn pairs(&self) -> usize;
-}
+#[cfg(not(target_endian = "little"))]
+compile_error!("the embedded solver tables are little-endian f64");
 
-impl Pairs for &'static [u8] {
-    #[inline]
-    fn pair(&self, k: usize) -> [f64; 2] {
-        let b = &self[16 * k..16 * k + 16];
-        let f = |i: usize| {
-            let mut x = [0u8; 8];
-            x.copy_from_slice(&b[i..i + 8]);
-            f64::from_le_bytes(x)
-        };
-        [f(0), f(8)]
-    }
-    #[inline]
-    fn pairs(&self) -> usize {
-        self.len() / 16
-    }
-}
+/// Bytes aligned for `f64` pairs (the embedded tables).
+#[repr(C, align(16))]
+pub(crate) struct Aligned<B: ?Sized>(pub B);
 
-impl Pairs for Vec<[f64; 2]> {
-    #[inline]
-    fn pair(&self, k: usize) -> [f64; 2] {
-        self[k]
-    }
-    #[inline]
-    fn pairs(&self) -> usize {
-        self.len()
-    }
+/// The embedded bytes as `f64` pairs, read in place.
+pub(crate) const fn pairs_of(bytes: &'static Aligned<[u8]>) -> &'static [[f64; 2]] {
+    let b = &bytes.0;
+    assert!(b.len() % 16 == 0);
+    // SAFETY: the bytes are 16-aligned (`Aligned`), live for 'static, are
+    // never written, and are a whole number of pairs; every bit pattern is
+    // an f64, and the target is little-endian like the files.
+    unsafe { std::slice::from_raw_parts(b.as_ptr().cast::<[f64; 2]>(), b.len() / 16) }
 }
 
 /// The tabulated inverse map.
@@ -93,9 +73,11 @@ pub(crate) struct Table<S> {
     n_rho: usize,
 }
 
+const START_BYTES: &Aligned<[u8]> = &Aligned(*include_bytes!("start_table.bin"));
+
 /// The start table, as built by [`Table::build`].
-static TABLE: Table<&'static [u8]> = Table {
-    node: include_bytes!("start_table.bin"),
+static TABLE: Table<&'static [[f64; 2]]> = Table {
+    node: pairs_of(START_BYTES),
     rho_step: RHO_STEP,
     n_rho: rows(RHO_STEP),
 };
@@ -119,15 +101,17 @@ const EDGE_N: usize = 513;
 #[cfg(test)]
 const EDGE_G: f64 = 3e-5;
 
+const EDGE_BYTES: &Aligned<[u8]> = &Aligned(*include_bytes!("edge_table.bin"));
+
 /// The edge chart, as built by [`Edge::build`].
-static EDGE: Edge<&'static [u8]> = Edge {
-    node: include_bytes!("edge_table.bin"),
+static EDGE: Edge<&'static [[f64; 2]]> = Edge {
+    node: pairs_of(EDGE_BYTES),
 };
 
-impl<S: Pairs> Edge<S> {
+impl<S: AsRef<[[f64; 2]]>> Edge<S> {
     #[inline]
     fn kappa(&self, k: usize) -> f64 {
-        self.node.pair(k)[0]
+        self.node.as_ref()[k][0]
     }
 }
 
@@ -218,7 +202,7 @@ pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
     }
     let kappa = g.re / (gn * gn);
     let e = &EDGE;
-    let last = e.node.pairs() - 1;
+    let last = e.node.len() - 1;
     if !(kappa > e.kappa(last)) {
         return None;
     }
@@ -234,7 +218,7 @@ pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
         }
     }
     let k = lo.clamp(1, last);
-    let ([k0, m0], [k1, m1]) = (e.node.pair(k - 1), e.node.pair(k));
+    let ([k0, m0], [k1, m1]) = (e.node[k - 1], e.node[k]);
     let t = ((k0 - kappa) / (k0 - k1)).clamp(0.0, 1.0);
     let xi = EDGE_XI_MIN + (k as f64 - 1.0 + t) * EDGE_XI_STEP;
     let m = m0 + t * (m1 - m0);
@@ -254,11 +238,11 @@ pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
 /// compiled in; nothing is built).
 pub(crate) fn warm_up() {
     let mut sum = 0.0;
-    for k in (0..TABLE.node.pairs()).step_by(256) {
-        sum += TABLE.node.pair(k)[0];
+    for k in (0..TABLE.node.len()).step_by(256) {
+        sum += TABLE.node[k][0];
     }
-    for k in 0..EDGE.node.pairs() {
-        sum += EDGE.node.pair(k)[0];
+    for k in 0..EDGE.node.len() {
+        sum += EDGE.node[k][0];
     }
     std::hint::black_box(sum);
 }
@@ -319,10 +303,10 @@ fn catmull_rom(p: [f64; 4], t: f64) -> f64 {
         + (-p[0] + 3.0 * p[1] - 3.0 * p[2] + p[3]) * t3)
 }
 
-impl<S: Pairs> Table<S> {
+impl<S: AsRef<[[f64; 2]]>> Table<S> {
     #[inline]
     fn at(&self, i: usize, j: usize) -> [f64; 2] {
-        self.node.pair(i * N_THETA + j)
+        self.node.as_ref()[i * N_THETA + j]
     }
 
     fn interpolate(&self, rho: f64, theta: f64) -> Shape {
@@ -529,22 +513,30 @@ impl Table<Vec<[f64; 2]>> {
     }
 }
 
+/// Whether node `k` of a table with row spacing `rho_step` lies in the
+/// collapsed corner of the switching surface (`rho < -4`, `theta` within
+/// 0.3 of `pi/2`).
 #[cfg(test)]
-impl<S: Pairs> Table<S> {
+fn in_corner(rho_step: f64, k: usize) -> bool {
+    let (i, j) = (k / N_THETA, k % N_THETA);
+    let rho = RHO_MIN + i as f64 * rho_step;
+    let theta = j as f64 * THETA_STEP;
+    rho < -4.0 && (theta - PI / 2.0).abs() < 0.3
+}
+
+#[cfg(test)]
+impl<S: AsRef<[[f64; 2]]>> Table<S> {
     /// Unsolved nodes away from the collapsed corner (for tests).
     fn unsolved_outside_corner(&self) -> usize {
         (0..self.n_rho * N_THETA)
             .filter(|&k| {
                 let (i, j) = (k / N_THETA, k % N_THETA);
-                let rho = RHO_MIN + i as f64 * self.rho_step;
-                let theta = j as f64 * THETA_STEP;
-                let corner = rho < -4.0 && (theta - PI / 2.0).abs() < 0.3;
-                !corner
+                !in_corner(self.rho_step, k)
                     && !newton(
                         Table::<Vec<[f64; 2]>>::target(self.rho_step, i, j),
                         Shape {
-                            xi: self.node.pair(k)[0],
-                            eta: self.node.pair(k)[1],
+                            xi: self.node.as_ref()[k][0],
+                            eta: self.node.as_ref()[k][1],
                         },
                     )
                     .converged
@@ -559,8 +551,8 @@ impl<S: Pairs> Table<S> {
                 let c = newton(
                     Table::<Vec<[f64; 2]>>::target(self.rho_step, k / N_THETA, k % N_THETA),
                     Shape {
-                        xi: self.node.pair(k)[0],
-                        eta: self.node.pair(k)[1],
+                        xi: self.node.as_ref()[k][0],
+                        eta: self.node.as_ref()[k][1],
                     },
                 );
                 !c.converged
@@ -576,7 +568,7 @@ mod tests {
     #[test]
     fn every_node_is_a_solution() {
         let table = &TABLE;
-        assert_eq!(table.node.pairs(), rows(RHO_STEP) * N_THETA);
+        assert_eq!(table.node.len(), rows(RHO_STEP) * N_THETA);
         // A handful of nodes in the corner theta ~ pi/2, rho -> -inf (the
         // collapsed switching-surface set) do not converge; they take a
         // neighbour's value.
@@ -598,29 +590,69 @@ mod tests {
             .collect()
     }
 
-    /// The largest difference between the embedded pairs and `built`, or
-    /// infinity when their counts differ.
-    fn largest_difference(embedded: &'static [u8], built: &[[f64; 2]]) -> f64 {
-        if embedded.pairs() != built.len() {
-            return f64::INFINITY;
+    /// Shape residual of a start for `g`.
+    fn miss(node: [f64; 2], g: Complex<f64>) -> f64 {
+        let r = (eval(Shape {
+            xi: node[0],
+            eta: node[1],
+        })
+        .g / g
+            - 1.0)
+            .norm();
+        if r.is_finite() {
+            r
+        } else {
+            f64::INFINITY
         }
-        built
-            .iter()
-            .enumerate()
-            .map(|(k, b)| {
-                let e = embedded.pair(k);
-                (e[0] - b[0]).abs().max((e[1] - b[1]).abs())
-            })
-            .fold(0.0, f64::max)
     }
 
-    /// The embedded tables are what the builder makes on this machine. They
-    /// are starts for Newton, so the last bits may differ where the
-    /// platform's `exp` and `ln` round differently: allowed to 1e-9 (the
-    /// start table's own error is about 1e-5), a wrong or stale file is off
-    /// by far more. With `TANGENT_REGENERATE_TABLES=1` the files are
-    /// rewritten; on a mismatch the fresh ones are written beside them as
-    /// `.new`.
+    /// Start-table nodes where the embedded start is worse than the
+    /// builder's: a residual above the builder's target (1e-10) or twice the
+    /// builder's residual, whichever is larger, plus the rounding
+    /// level of `G` (at the table's bottom `|G|` is below 1e-8, `J + sqrt 2`
+    /// keeps few digits, and the builder's own nodes move with the last bits
+    /// of `exp` and `ln`). Nodes the builder did not solve are not
+    /// compared, nor those of the collapsed corner (`rho < -4`, `theta`
+    /// within 0.3 of `pi/2`), where whether the continuation reaches a node
+    /// depends on those last bits.
+    fn worse_starts(embedded: &'static [[f64; 2]], built: &[[f64; 2]]) -> usize {
+        if embedded.len() != built.len() {
+            return usize::MAX;
+        }
+        (0..built.len())
+            .filter(|&k| !in_corner(RHO_STEP, k))
+            .filter(|&k| {
+                let g = Table::target(RHO_STEP, k / N_THETA, k % N_THETA);
+                let rb = miss(built[k], g);
+                let noise = 64.0 * f64::EPSILON / g.norm();
+                rb <= BUILD.target.max(noise)
+                    && miss(embedded[k], g) > BUILD.target.max(2.0 * rb) + noise
+            })
+            .count()
+    }
+
+    /// Edge nodes that differ: the count of nodes may differ by a few (the
+    /// chart stops where `kappa` stops decreasing, in rounding noise), and
+    /// `kappa = Re G / |G|^2` carries the rounding of `Re G ~ |G|^2` (about
+    /// 1e-7 relative).
+    fn edge_differences(embedded: &'static [[f64; 2]], built: &[[f64; 2]]) -> usize {
+        let n = embedded.len().min(built.len());
+        let far = embedded.len().max(built.len()) - n;
+        far.saturating_sub(8)
+            + (0..n)
+                .filter(|&k| {
+                    let (e, b) = (embedded[k], built[k]);
+                    !((e[0] - b[0]).abs() <= 1e-5 * b[0].abs()
+                        && (e[1] - b[1]).abs() <= 1e-9 * b[1].abs())
+                })
+                .count()
+    }
+
+    /// The embedded tables are what the builder makes on this machine, as
+    /// starts: every start node is as good as the builder's (see
+    /// `worse_starts`) and the edge chart agrees within its rounding. With
+    /// `TANGENT_REGENERATE_TABLES=1` the files are rewritten; on a mismatch
+    /// the fresh ones are written beside them as `.new`.
     #[test]
     fn embedded_tables_are_the_builders_output() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/solver");
@@ -629,34 +661,49 @@ mod tests {
         let edge = Edge::build();
         eprintln!("tables built in {:?}", t0.elapsed());
         let regenerate = std::env::var_os("TANGENT_REGENERATE_TABLES").is_some();
-        for (name, embedded, built) in [
-            ("start_table.bin", TABLE.node, &start.node),
-            ("edge_table.bin", EDGE.node, &edge.node),
+        for (name, off, built) in [
+            (
+                "start_table.bin",
+                worse_starts(TABLE.node, &start.node),
+                &start.node,
+            ),
+            (
+                "edge_table.bin",
+                edge_differences(EDGE.node, &edge.node),
+                &edge.node,
+            ),
         ] {
-            let off = largest_difference(embedded, built);
             let path = dir.join(name);
             if regenerate {
                 std::fs::write(&path, to_bytes(built)).expect("write the table");
                 continue;
             }
-            if !(off <= 1e-9) {
+            if off > 0 {
                 let new = path.with_extension("bin.new");
                 std::fs::write(&new, to_bytes(built)).expect("write the fresh table");
                 panic!(
-                    "{name} differs from the builder's output by {off:e}; fresh copy in {new:?}"
+                    "{name}: {off} nodes differ from the builder's output; fresh copy in {new:?}"
                 );
             }
         }
     }
 
-    /// The comparison above fails on a table that is off.
+    /// The comparisons above fail on tables that are off.
     #[test]
     fn a_perturbed_table_is_caught() {
-        let mut built: Vec<[f64; 2]> = (0..EDGE.node.pairs()).map(|k| EDGE.node.pair(k)).collect();
-        assert_eq!(largest_difference(EDGE.node, &built), 0.0);
-        built[17][1] += 1e-6;
-        assert!(largest_difference(EDGE.node, &built) > 1e-9);
-        built.pop();
-        assert_eq!(largest_difference(EDGE.node, &built), f64::INFINITY);
+        let mut built: Vec<[f64; 2]> = EDGE.node.to_vec();
+        assert_eq!(edge_differences(EDGE.node, &built), 0);
+        built[17][1] *= 1.0 + 1e-6;
+        assert_eq!(edge_differences(EDGE.node, &built), 1);
+        built.truncate(built.len() - 20);
+        assert_eq!(edge_differences(EDGE.node, &built), 13);
+        // A start table whose nodes are shifted by one column.
+        let shifted: Vec<[f64; 2]> = (0..TABLE.node.len())
+            .map(|k| TABLE.node[if k % N_THETA + 1 < N_THETA { k + 1 } else { k }])
+            .collect();
+        assert_eq!(worse_starts(TABLE.node, TABLE.node), 0);
+        let shifted: &'static [[f64; 2]] = Box::leak(shifted.into_boxed_slice());
+        let worse = worse_starts(shifted, TABLE.node);
+        assert!(worse > TABLE.node.len() / 3, "{worse}");
     }
 }
