@@ -60,7 +60,9 @@ pub mod view;
 
 pub use dynamic::{solve_slice, AnySolution};
 pub use error::{CollisionError, InputError, RobotError, SolveError};
-pub use solver::{solve, solve_batch, warm_up, Case, Solution, State, TangentLaw};
+pub use solver::{
+    solve, solve_batch, solve_batch_into, warm_up, Case, Solution, State, TangentLaw,
+};
 
 /// Largest dimension accepted by the slice entry point [`solve_slice`].
 pub const MAX_DYNAMIC_DIM: usize = 3;

@@ -286,6 +286,10 @@ fn solve_batch_is_solve_in_parallel() {
     problems[4000].0.x = f64::NAN;
     let batch = tangent::solve_batch(&problems);
     assert_eq!(batch.len(), problems.len());
+    // Into a reused vector with stale contents: the same results, nothing left over.
+    let mut into = vec![solve(&problems[1].0, &problems[1].1, 2.0); 25_000];
+    tangent::solve_batch_into(&problems, &mut into);
+    assert_eq!(format!("{into:?}"), format!("{batch:?}"));
     for (k, ((w, z, r), got)) in problems.iter().zip(&batch).enumerate() {
         // (Compared as text: an error carrying NaN is not equal to itself.)
         assert_eq!(

@@ -29,9 +29,31 @@ pub type Problem<const N: usize> = (SVector<f64, N>, SVector<f64, N>, f64);
 pub fn solve_batch<const N: usize>(
     problems: &[Problem<N>],
 ) -> Vec<Result<Solution<N>, SolveError>> {
+    let mut out = Vec::new();
+    solve_batch_into(problems, &mut out);
+    out
+}
+
+/// [`solve_batch`] into `out` (cleared first), reusing its allocation: a
+/// result is about 200 bytes for n = 3, so a fresh vector for 10^5
+/// problems is 20 MB of new pages, which costs a seventh of the batch.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// let problems = vec![(Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0), 2.0); 5000];
+/// let mut out = Vec::new();
+/// for _ in 0..3 {
+///     tangent::solver::solve_batch_into(&problems, &mut out); // allocates once
+/// }
+/// assert_eq!(out.len(), 5000);
+/// ```
+pub fn solve_batch_into<const N: usize>(
+    problems: &[Problem<N>],
+    out: &mut Vec<Result<Solution<N>, SolveError>>,
+) {
     problems
         .par_iter()
         .with_min_len(BATCH_TASK)
         .map(|(w0, z0, rbar)| solve(w0, z0, *rbar))
-        .collect()
+        .collect_into_vec(out);
 }

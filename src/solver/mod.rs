@@ -21,7 +21,7 @@ use crate::error::{InputError, SolveError};
 use crate::plane::{reduce, Plane, Span};
 use crate::scale::Scale;
 use crate::tolerances;
-pub use batch::{solve_batch, Problem, BATCH_TASK};
+pub use batch::{solve_batch, solve_batch_into, Problem, BATCH_TASK};
 use integrals::Line;
 use nalgebra::{Complex, SVector, Vector2};
 
@@ -363,15 +363,17 @@ fn solve_scaled<const N: usize>(
             let mut c = planar::solve_shape(g);
             let zc = Complex::new(z[0], z[1]);
             let wc = Complex::new(w[0], 0.0);
-            // Read T and the rotation from the better conditioned of the two moments.
+            // Read T and the rotation from the better conditioned of the two
+            // moments: |z| = T |A| and |w| = T^2 |B|.
             let nrm = |c: Complex<f64>| c.norm_sqr().sqrt();
             let read = |a: Complex<f64>, b: Complex<f64>| {
-                if nrm(a) >= nrm(b) {
+                let (na2, nb2) = (a.norm_sqr(), b.norm_sqr());
+                if na2 >= nb2 {
                     let r = -zc * a.conj();
-                    (nrm(zc) / nrm(a), r / nrm(r))
+                    ((zc.norm_sqr() / na2).sqrt(), r / nrm(r))
                 } else {
                     let r = wc * b.conj();
-                    ((nrm(wc) / nrm(b)).sqrt(), r / nrm(r))
+                    ((nrm(wc) / nb2.sqrt()).sqrt(), r / nrm(r))
                 }
             };
             let (mut t_final, mut rot) =
@@ -380,7 +382,8 @@ fn solve_scaled<const N: usize>(
             // bang-bang the shape is steep in the unknowns, so their rounding
             // leaves T off by up to 160 eps; anywhere the shape equations
             // failed, the state equations get a try too.
-            if (nrm(g) < tolerances::STATE_REFINEMENT_BELOW
+            if (g.norm_sqr()
+                < tolerances::STATE_REFINEMENT_BELOW * tolerances::STATE_REFINEMENT_BELOW
                 || !c.converged
                 || planar::near_bang_bang(c.p))
                 && t_final.is_finite()

@@ -60,8 +60,23 @@ fn bench_solve(c: &mut Criterion) {
                 .sum::<f64>()
         })
     });
+    group.bench_function("sequential_into", |b| {
+        let mut out = Vec::with_capacity(many.len());
+        b.iter(|| {
+            out.clear();
+            out.extend(many.iter().map(|(w, z, r)| tangent::solve(w, z, *r)));
+            black_box(out.len())
+        })
+    });
     group.bench_function("solve_batch", |b| {
         b.iter(|| black_box(tangent::solve_batch(black_box(&many))))
+    });
+    group.bench_function("solve_batch_into", |b| {
+        let mut out = Vec::new();
+        b.iter(|| {
+            tangent::solve_batch_into(black_box(&many), &mut out);
+            black_box(out.len())
+        })
     });
     group.finish();
     let s = tangent::solve(
