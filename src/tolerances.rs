@@ -242,6 +242,13 @@ pub const POLY_CANCELLATION: f64 = 1e-12;
 /// bounds that formed them).
 pub const STAGE_EMPTY: f64 = 1e-12;
 
+/// Re-timing with the conic stage method: the largest `x` of a stage is
+/// Clarabel's interior-point answer (gap and feasibility tolerances 1e-12),
+/// accurate to about 1e-10 relative (3e-10 below the closed form measured
+/// at a start on its limit), so the start is compared with it with this
+/// slack instead of [`STAGE_EMPTY`].
+pub const CONIC_STAGE: f64 = 1e-8;
+
 /// Re-timing: the tip's cone `|A u + B x| <= rbar` is taken as the strip it
 /// nearly is when `|A x B| <= CONE_PARALLEL |A| |B|` (on a straight path
 /// `A` and `B` are parallel to rounding); the norm then changes by a

@@ -172,12 +172,35 @@ fn a_co_process_gets_each_answer_before_it_writes_the_next_line() {
     }
 }
 
+/// A move whose initial acceleration overflows: with `rbar = f64::MAX` a
+/// control direction that rounds to a component of magnitude above 1 gives
+/// infinity. Found among seeded candidates through the library, so that the
+/// test does not hang on one rounding.
+fn overflowing_solve_line() -> String {
+    let mut g = SplitMix64::new(3);
+    (0..20_000)
+        .find_map(|_| {
+            let w = nalgebra::Vector2::new(g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0)) * 1e200;
+            let z = nalgebra::Vector2::new(g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0) * 1.7e308);
+            let s = tangent::solve(&w, &z, f64::MAX).ok()?;
+            (!s.acceleration(0.0).iter().all(|x| x.is_finite())).then(|| {
+                format!(
+                    r#"{{"w0":[{:?},{:?}],"z0":[{:?},{:?}],"rbar":{:?}}}"#,
+                    w[0],
+                    w[1],
+                    z[0],
+                    z[1],
+                    f64::MAX
+                )
+            })
+        })
+        .expect("a candidate whose initial acceleration overflows")
+}
+
 #[test]
 fn results_are_never_non_finite() {
-    let (code, out, _) = run(
-        &["solve"],
-        br#"{"w0":[4e200,1e200],"z0":[1,-1.7e308],"rbar":1.7976931348623157e308}"#,
-    );
+    let line = overflowing_solve_line();
+    let (code, out, _) = run(&["solve"], line.as_bytes());
     let r = records(&out);
     assert_eq!(code, 1);
     assert_eq!(r[0]["error"]["kind"], "non_finite_result");

@@ -124,16 +124,21 @@ fn random_specs(count: usize, seed: u64) -> Vec<ReplanSpec> {
 /// fraction of a sample does not give): there one sample later. 600 seeded
 /// runs over 1 to 3 dimensions and 100 Hz to 1 kHz: 596 on the first
 /// sample, 4 (each ending within 0.006 samples of an instant) on the next.
+/// No run needs the terminal phase. One sample of one run (of about 10^5)
+/// re-solves through the colinear fallback: its state lies on the switching
+/// curve 4.2e-9 rad off colinear, inside the band (about 5e-9 to 2e-8 rad)
+/// where the solver reports `NotConverged` (there `Re(J + sqrt 2)` of the
+/// model is below the rounding of `J`; see the README's limits).
 #[test]
 fn without_disturbance_arrives_within_one_sample_of_the_plan() {
-    let (mut on_time, mut next) = (0, 0);
+    let (mut on_time, mut next, mut fallbacks) = (0, 0, 0);
     for s in random_specs(600, 99) {
         let r = run_checked(&s);
         let h = 1.0 / s.rate_hz;
         let t = r.t_arrival.expect("arrives");
         let first = (r.t_planned / h).ceil() * h;
-        // No terminal phase and no fallback: every sample a plan or a finish.
-        assert_eq!((r.terminal_samples, r.colinear_fallbacks), (0, 0), "{s:?}");
+        assert_eq!(r.terminal_samples, 0, "{s:?}");
+        fallbacks += r.colinear_fallbacks;
         if (t - first).abs() < 1e-9 {
             on_time += 1;
         } else {
@@ -146,7 +151,7 @@ fn without_disturbance_arrives_within_one_sample_of_the_plan() {
             next += 1;
         }
     }
-    assert_eq!((on_time, next), (596, 4));
+    assert_eq!((on_time, next, fallbacks), (596, 4, 1));
 }
 
 #[test]

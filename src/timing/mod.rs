@@ -478,7 +478,11 @@ fn solve_grid(
         let tf = plan.t_final();
         1.0 / (tf * tf)
     };
-    if x0 > cap[0].0 * (1.0 + tolerances::STAGE_EMPTY) {
+    let slack = match method {
+        StageMethod::ClosedForm => tolerances::STAGE_EMPTY,
+        StageMethod::Conic => tolerances::CONIC_STAGE,
+    };
+    if x0 > cap[0].0 * (1.0 + slack) {
         return Ok(Profile {
             status: TimingStatus::Infeasible {
                 x0,
