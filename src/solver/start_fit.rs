@@ -403,5 +403,17 @@ mod tests {
             .count();
         eprintln!("{inside} of {} bench cases start from the fit", cases.len());
         assert!(inside * 1000 >= cases.len() * 997, "{inside}");
+        // And nearly all of them finish after that one evaluation.
+        let one = cases
+            .iter()
+            .filter(|(w0, z0)| {
+                matches!(
+                    crate::solve(w0, z0, crate::bench::BENCH_RBAR).map(|s| s.case),
+                    Ok(crate::solver::Case::Planar { iterations: 1, .. })
+                )
+            })
+            .count();
+        eprintln!("{one} finish after one evaluation");
+        assert!(one * 1000 >= cases.len() * 996, "{one}");
     }
 }
