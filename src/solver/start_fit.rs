@@ -65,7 +65,7 @@ const FIT_RESIDUAL: f64 = 5e-10;
 
 const FIT_BYTES: &Aligned<[u8]> = &Aligned(*include_bytes!("start_fit.bin"));
 
-static FIT: &[[f64; 2]] = pairs_of(FIT_BYTES);
+pub(crate) static FIT: &[[f64; 2]] = pairs_of(FIT_BYTES);
 
 /// `T_0(x) .. T_DEGREE(x)`.
 #[inline]
@@ -181,11 +181,10 @@ pub(crate) fn start(g: Complex<f64>, norm: f64, rho: f64) -> Option<Shape> {
     if coef[0][0].is_nan() {
         return None;
     }
-    let s = unknowns(cell, sum(|k| coef[k], x, y), col);
-    Some(Shape {
-        xi: s.xi,
-        eta: if g.im < 0.0 { -s.eta } else { s.eta },
-    })
+    Some(super::table::reflected(
+        unknowns(cell, sum(|k| coef[k], x, y), col),
+        g,
+    ))
 }
 
 #[cfg(test)]

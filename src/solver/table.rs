@@ -234,63 +234,38 @@ pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
     })
 }
 
-/// Reads every table once, so that their pages are resident (they are
-/// compiled in; nothing is built).
+/// Reads one value per 4 KiB page of every embedded table (the start fits
+/// included), so that their pages are resident (they are compiled in;
+/// nothing is built).
 pub(crate) fn warm_up() {
-    let mut sum = 0.0;
-    for k in (0..TABLE.node.len()).step_by(256) {
-        sum += TABLE.node[k][0];
-    }
-    for k in 0..EDGE.node.len() {
-        sum += EDGE.node[k][0];
-    }
+    let sum: f64 = [TABLE.node, EDGE.node, super::start_fit::FIT]
+        .iter()
+        .flat_map(|pairs| pairs.iter().step_by(256))
+        .map(|p| p[0])
+        .sum();
     std::hint::black_box(sum);
 }
 
-/// `G` in the tables' coordinates: `(rho, theta) = (ln|G|, |arg G|)` and
-/// whether `arg G < 0` (the start is then reflected, `eta -> -eta`).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Polar {
-    pub rho: f64,
-    pub theta: f64,
-    pub flip: bool,
-}
-
-impl Polar {
-    #[inline]
-    pub(crate) fn of(g: Complex<f64>) -> Polar {
-        let theta = g.im.atan2(g.re);
-        Polar {
-            rho: 0.5 * g.norm_sqr().ln(),
-            theta: theta.abs(),
-            flip: theta < 0.0,
+/// A start computed for `Im G >= 0` (where the tables live) moved to the
+/// half of `g`: reflected, `eta -> -eta`, when `Im G < 0`.
+#[inline]
+pub(crate) fn reflected(s: Shape, g: Complex<f64>) -> Shape {
+    if g.im < 0.0 {
+        Shape {
+            xi: s.xi,
+            eta: -s.eta,
         }
-    }
-
-    /// A start for the upper half reflected to this `G`'s half.
-    #[inline]
-    pub(crate) fn reflect(&self, s: Shape) -> Shape {
-        if self.flip {
-            Shape {
-                xi: s.xi,
-                eta: -s.eta,
-            }
-        } else {
-            s
-        }
+    } else {
+        s
     }
 }
 
 /// Newton start for data with `G = J_data + sqrt 2`.
 #[inline]
 pub(crate) fn start(g: Complex<f64>) -> Shape {
-    start_polar(Polar::of(g))
-}
-
-/// [`start`] from the polar coordinates.
-#[inline]
-pub(crate) fn start_polar(p: Polar) -> Shape {
-    p.reflect(TABLE.interpolate(p.rho, p.theta))
+    let rho = 0.5 * g.norm_sqr().ln();
+    let theta = g.im.atan2(g.re).abs();
+    reflected(TABLE.interpolate(rho, theta), g)
 }
 
 #[inline]
