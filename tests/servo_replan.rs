@@ -124,8 +124,7 @@ fn random_specs(count: usize, seed: u64) -> Vec<ReplanSpec> {
 /// fraction of a sample does not give): there one sample later. 600 seeded
 /// runs over 1 to 3 dimensions and 100 Hz to 1 kHz: 596 on the first
 /// sample, 4 (each ending within 0.006 samples of an instant) on the next.
-/// No run needs the terminal phase. One sample of one run (of about 10^5)
-/// re-solves through the colinear fallback: its state lies on the switching
+/// No run needs the terminal phase. One sample of one run re-solves through the colinear fallback: its state lies on the switching
 /// curve 4.2e-9 rad off colinear, inside the band (about 5e-9 to 2e-8 rad)
 /// where the solver reports `NotConverged` (there `Re(J + sqrt 2)` of the
 /// model is below the rounding of `J`; see the README's limits).
