@@ -398,44 +398,53 @@ fn solve_shape_with(g_d: C64, fitted: bool) -> Converged {
     if c.converged {
         return c;
     }
-    if g_d.norm() < tolerances::NEAR_SWITCHING_SURFACE {
+    // The failed attempts' best is what the caller refines on the state
+    // equations: keep it whichever attempt it came from.
+    let mut best = c;
+    let mut keep = |k: Converged| {
+        if k.residual < best.residual {
+            best = k;
+        }
+    };
+    let near = g_d.norm() < tolerances::NEAR_SWITCHING_SURFACE;
+    if near {
         // Near the switching surface: Newton in (ln|G|, kappa) from the same
         // start, finished by the caller's refinement on the state equations.
         let k = newton_kappa(g_d, start);
         if k.residual < 1e-9 {
             return k;
         }
+        keep(k);
     }
     // Fallback: continuation in |G| from a shape farther from the switching
     // surface (same direction about J = -sqrt 2), where the start is good.
     if !(g_d.norm() < 1.0) {
         // Far from the switching surface (the pole, w0 -> 0): the caller
         // refines on the state equations.
-        return c;
+        return best;
     }
     let lift = (0.05 / g_d.norm()).clamp(1e4, 1e12).log10();
     let mut shape = table::start(g_d * 10f64.powf(lift));
-    let mut last = c;
     let steps = (lift * 4.0).ceil() as usize;
     for k in (0..=steps).rev() {
         let g = g_d * 10f64.powf(lift * k as f64 / steps.max(1) as f64);
-        last = newton(g, shape);
+        let last = newton(g, shape);
         shape = last.shape;
+        if k == 0 {
+            if last.converged {
+                return last;
+            }
+            keep(last);
+        }
     }
-    if last.converged {
-        return last;
-    }
-    if g_d.norm() < tolerances::NEAR_SWITCHING_SURFACE {
+    if near {
         // Near the switching surface the direction of G about J = -sqrt 2 is
         // pi/2 to first order whatever the position along the collapsed set;
         // kappa = Re G / |G|^2 resolves that position. Newton in these
         // coordinates gets close enough for the refinement on the state.
-        let k = newton_kappa(g_d, c.shape);
-        if k.residual < c.residual {
-            return k;
-        }
+        keep(newton_kappa(g_d, c.shape));
     }
-    c
+    best
 }
 
 /// Newton on `(ln|G| - ln|G_d|, kappa - kappa_d)`, `kappa = Re G / |G|^2`,
