@@ -118,3 +118,80 @@ fn at_the_goal_the_line_is_the_velocitys() {
     let b = tangent::solver::one_d::solve_colinear(&[0.0; 3], &[0.0, -2.0, 0.0], 1.0);
     assert!((b.t_final - (2.0 + 2.0 * 2f64.sqrt())).abs() < 1e-15);
 }
+
+/// Data on the 1-D switching curve with a velocity across it (`w0 = (x, 0)`,
+/// `z0 = (-sqrt(2 rbar x), zp)`, and the same along other axes in 3-D):
+/// `zp` from 1e-12 to 1e-3 of `|z0|`, where `T` depends on the data's last
+/// bits through `Re(J + sqrt 2) ~ |J + sqrt 2|^2`. Every `T`
+/// that is a root of the state equations certified by the independent
+/// double-double reference (its Newton reaches a residual below 1e-26, from
+/// its own start or from the solver's) equals it to 4 eps: 229 of the 240
+/// (the f64 solver alone was off by up to 1e-8 here, and reported
+/// `NotConverged` for some). On the other 11 neither the solver's
+/// double-double finish nor the reference converges, and the solver keeps
+/// its f64 answer: 9 at 1.4e-12 to 2.3e-11 of `|z0|`, 2 at 3.7e-9 and
+/// 9.4e-9 (where `|P|` passes through infinity from one chart of the
+/// solutions to the other).
+#[test]
+fn next_to_the_switching_curve_the_minimum_time_is_forward_accurate() {
+    use common::{reference_time, reference_time_from};
+    use nalgebra::Vector2;
+    use tangent::{plane, Case};
+    let mut g = SplitMix64::new(2036092);
+    let (mut worst, mut own, mut uncertified) = (0.0f64, 0, 0);
+    let n = 240;
+    for k in 0..n {
+        let x = 10f64.powf(g.uniform(-1.0, 1.0));
+        // Powers of two: the reference's scaled data are then exact.
+        let rbar = [0.5, 1.0, 2.0][k % 3];
+        let z1 = -(2.0 * rbar * x).sqrt();
+        // Log-uniform across 1e-12 .. 1e-3 of |z0|, either sign.
+        let rel = 10f64.powf(-12.0 + 9.0 * (k as f64 + g.uniform(0.0, 1.0)) / n as f64);
+        let zp = if k % 2 == 0 { rel } else { -rel } * z1.abs();
+        let what = format!("x {x}, zp {zp:e} ({rel:.1e} of |z0|), rbar {rbar}");
+        let s2 = tangent::solve(&Vector2::new(x, 0.0), &Vector2::new(z1, zp), rbar)
+            .unwrap_or_else(|e| panic!("{e} for {what}"));
+        let Case::Planar { p_normalized, .. } = s2.case else {
+            panic!("{:?} for {what}", s2.case)
+        };
+        // The reduced, scaled data the reference solves: exact but for the
+        // perpendicular part's last bit, which T does not amplify.
+        let red = plane::reduce(&Vector2::new(x, 0.0), &Vector2::new(z1, zp));
+        assert_eq!((red.w, red.z[0]), ([x, 0.0], z1), "exact reduction");
+        let (w, z) = ([x / rbar, 0.0], [z1 / rbar, red.z[1] / rbar]);
+        let t = s2.t_final();
+        let reached = reference_time(w, z);
+        let (t_ref, res) = reached.unwrap_or_else(|| {
+            reference_time_from(w, z, t, [s2.law.e.x, s2.law.e.y], p_normalized)
+        });
+        if res < 1e-26 {
+            let err = ((t - t_ref) / t_ref).abs();
+            assert!(
+                err <= 4.0 * f64::EPSILON,
+                "T = {t} against {t_ref} ({err:.1e}) for {what}"
+            );
+            worst = worst.max(err);
+            own += reached.is_some() as usize;
+        } else {
+            assert!(
+                rel < 2.5e-11 || (3e-9..1e-8).contains(&rel),
+                "no certified root near T = {t} (residual {res:e}) for {what}"
+            );
+            eprintln!("uncertified: T = {t} (reference residual {res:.1e}) for {what}");
+            uncertified += 1;
+        }
+        // 3-D along the y and z axes: the same answer.
+        let s3 = tangent::solve(&Vector3::new(0.0, x, 0.0), &Vector3::new(0.0, z1, zp), rbar)
+            .unwrap_or_else(|e| panic!("{e} for {what}"));
+        let e3 = ((s3.t_final() - t) / t).abs();
+        assert!(
+            e3 <= 4.0 * f64::EPSILON,
+            "3-D: T = {} against {t} for {what}",
+            s3.t_final()
+        );
+    }
+    eprintln!(
+        "{n} cases on the switching curve: worst relative T error {worst:.1e}; {own} references from their own start, {uncertified} uncertified"
+    );
+    assert!(uncertified <= 11, "{uncertified} uncertified");
+}

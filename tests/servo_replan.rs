@@ -124,10 +124,9 @@ fn random_specs(count: usize, seed: u64) -> Vec<ReplanSpec> {
 /// fraction of a sample does not give): there one sample later. 600 seeded
 /// runs over 1 to 3 dimensions and 100 Hz to 1 kHz: 596 on the first
 /// sample, 4 (each ending within 0.006 samples of an instant) on the next.
-/// No run needs the terminal phase. One sample of one run re-solves through the colinear fallback: its state lies on the switching
-/// curve 4.2e-9 rad off colinear, inside the band (about 5e-9 to 2e-8 rad)
-/// where the solver reports `NotConverged` (there `Re(J + sqrt 2)` of the
-/// model is below the rounding of `J`; see the README's limits).
+/// No run needs the terminal phase, and none the colinear fallback (one
+/// sample of one run did, on the switching curve 4.2e-9 rad off colinear,
+/// before the solver finished such data in double-double).
 #[test]
 fn without_disturbance_arrives_within_one_sample_of_the_plan() {
     let (mut on_time, mut next, mut fallbacks) = (0, 0, 0);
@@ -150,7 +149,7 @@ fn without_disturbance_arrives_within_one_sample_of_the_plan() {
             next += 1;
         }
     }
-    assert_eq!((on_time, next, fallbacks), (596, 4, 1));
+    assert_eq!((on_time, next, fallbacks), (596, 4, 0));
 }
 
 #[test]

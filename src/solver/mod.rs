@@ -10,10 +10,12 @@
 //! kept as the reference path.
 
 mod batch;
+mod dd;
 pub mod integrals;
 pub mod one_d;
 pub mod paper;
 pub mod planar;
+mod precise;
 mod start_fit;
 pub(crate) mod table;
 
@@ -321,6 +323,35 @@ pub fn solve<const N: usize>(
     Ok(sol)
 }
 
+/// The scaled planar data `(|w0|, (w0 . z0) / |w0|, z_perp)` over `rbar`,
+/// the first two in double-double from the components (the reduction's
+/// f64 rounding of them moves `T` by its condition next to the switching
+/// surface), the perpendicular part `z_perp` as reduced (no cancellation).
+fn precise_data<const N: usize>(
+    w0: &SVector<f64, N>,
+    z0: &SVector<f64, N>,
+    rbar: f64,
+    z_perp: f64,
+) -> Option<precise::Data> {
+    use dd::Dd;
+    let (sq, dot) = w0
+        .iter()
+        .zip(z0.iter())
+        .fold((Dd::ZERO, Dd::ZERO), |(sq, dot), (a, b)| {
+            (sq + Dd::product(*a, *a), dot + Dd::product(*a, *b))
+        });
+    let norm = sq.sqrt();
+    let r = Dd::from(rbar);
+    let (wx, z1) = (norm / r, dot / norm / r);
+    [wx, z1]
+        .iter()
+        .all(|x| x.hi.is_finite() && x.lo.is_finite())
+        .then_some(precise::Data {
+            wx,
+            z: [z1, Dd::from(z_perp)],
+        })
+}
+
 /// [`solve`] on data already scaled to `rbar` and a time scale near 1.
 fn solve_scaled<const N: usize>(
     w0: &SVector<f64, N>,
@@ -382,18 +413,32 @@ fn solve_scaled<const N: usize>(
             // bang-bang the shape is steep in the unknowns, so their rounding
             // leaves T off by up to 160 eps; anywhere the shape equations
             // failed, the state equations get a try too.
-            if (g.norm_sqr()
-                < tolerances::STATE_REFINEMENT_BELOW * tolerances::STATE_REFINEMENT_BELOW
-                || !c.converged
-                || planar::near_bang_bang(c.p))
-                && t_final.is_finite()
+            let near_surface = g.norm_sqr()
+                < tolerances::STATE_REFINEMENT_BELOW * tolerances::STATE_REFINEMENT_BELOW;
+            let mut start = (rot * t_final, c.p);
+            if (near_surface || !c.converged || planar::near_bang_bang(c.p)) && t_final.is_finite()
             {
                 // More iterations when the shape equations did not converge.
                 let iterations = if c.converged { 4 } else { 40 };
-                let (v, p, a, b, r) = planar::refine_on_state(w, z, rot * t_final, c.p, iterations);
+                let (v, p, a, b, r) = planar::refine_on_state(w, z, start.0, c.p, iterations);
                 if r <= tolerances::STATE_REFINED {
                     (c.p, c.a, c.b, c.converged) = (p, a, b, true);
                     (t_final, rot) = (nrm(v), v / nrm(v));
+                }
+                if v.re.is_finite() && v.im.is_finite() {
+                    start = (v, p);
+                }
+            }
+            if near_surface && start.0.norm_sqr().is_finite() {
+                // T's condition there exceeds what f64 residuals resolve:
+                // finish in double-double, on the reduced data formed from
+                // the components (`precise`).
+                if let Some(q) = precise_data(w0, z0, rbar, z[1])
+                    .and_then(|data| precise::polish(data, start.0, start.1))
+                {
+                    if q.t.is_finite() && q.t > 0.0 {
+                        (t_final, rot, c.p, c.converged) = (q.t, q.v / nrm(q.v), q.p, true);
+                    }
                 }
             }
             if !c.converged {

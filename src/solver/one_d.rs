@@ -1,5 +1,7 @@
 //! The 1-D (colinear) case: single-switch bang-bang control.
 
+use super::dd::Dd;
+
 /// Solution of the scalar problem `x' = v, v' = u, |u| <= 1` to `(0, 0)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BangBang {
@@ -68,70 +70,6 @@ fn finish(v: f64, m: f64, q: f64, rbar: f64) -> BangBang {
     }
 }
 
-/// A double-double number `hi + lo` (about 106 bits) from error-free
-/// transformations, for the one radicand that cancels.
-#[derive(Debug, Clone, Copy)]
-struct Dd {
-    hi: f64,
-    lo: f64,
-}
-
-impl Dd {
-    fn from(x: f64) -> Dd {
-        Dd { hi: x, lo: 0.0 }
-    }
-
-    /// `a b` exactly (fused multiply-add two-product).
-    fn product(a: f64, b: f64) -> Dd {
-        let p = a * b;
-        Dd {
-            hi: p,
-            lo: a.mul_add(b, -p),
-        }
-    }
-
-    fn add(self, o: Dd) -> Dd {
-        // Knuth's two-sum of the high parts, then the low parts.
-        let s = self.hi + o.hi;
-        let bb = s - self.hi;
-        let e = (self.hi - (s - bb)) + (o.hi - bb) + self.lo + o.lo;
-        let hi = s + e;
-        Dd {
-            hi,
-            lo: e - (hi - s),
-        }
-    }
-
-    fn mul(self, o: Dd) -> Dd {
-        let p = Dd::product(self.hi, o.hi);
-        let lo = p.lo + (self.hi * o.lo + self.lo * o.hi);
-        let hi = p.hi + lo;
-        Dd {
-            hi,
-            lo: lo - (hi - p.hi),
-        }
-    }
-
-    fn scale(self, k: f64) -> Dd {
-        self.mul(Dd::from(k))
-    }
-
-    /// Square root by one Newton step from the f64 root.
-    fn sqrt(self) -> Dd {
-        let r = self.hi.sqrt();
-        if r == 0.0 {
-            return Dd::from(0.0);
-        }
-        // r + (self - r^2) / (2 r).
-        let residual = self.add(Dd::product(r, r).scale(-1.0));
-        Dd::from(r).add(Dd::from(residual.hi / (2.0 * r)))
-    }
-
-    fn value(self) -> f64 {
-        self.hi + self.lo
-    }
-}
-
 /// The colinear problem from the data's vectors (`z0` along `w0`), along
 /// the line of `w0`: `x = |w0|`, `v = (w0 . z0) / |w0|` (along `z0`, with
 /// `v = |z0|`, when `w0 = 0`).
@@ -144,15 +82,15 @@ pub fn solve_colinear(w0: &[f64], z0: &[f64], rbar: f64) -> BangBang {
     let dot = w0
         .iter()
         .zip(z0)
-        .fold(Dd::from(0.0), |acc, (a, b)| acc.add(Dd::product(*a, *b)));
+        .fold(Dd::from(0.0), |acc, (a, b)| acc + Dd::product(*a, *b));
     let sq = w0
         .iter()
-        .fold(Dd::from(0.0), |acc, a| acc.add(Dd::product(*a, *a)));
+        .fold(Dd::from(0.0), |acc, a| acc + Dd::product(*a, *a));
     if sq.hi == 0.0 {
         // At the goal: the line is the velocity's, with no radicand to cancel.
         let speed = z0
             .iter()
-            .fold(Dd::from(0.0), |acc, a| acc.add(Dd::product(*a, *a)))
+            .fold(Dd::from(0.0), |acc, a| acc + Dd::product(*a, *a))
             .sqrt()
             .value();
         return solve_bound(0.0, speed, rbar);
@@ -160,15 +98,11 @@ pub fn solve_colinear(w0: &[f64], z0: &[f64], rbar: f64) -> BangBang {
     let norm = sq.sqrt();
     let (x, v) = (norm.value(), dot.value() / norm.value());
     // 2 rbar S^(3/2) and D^2 and D |D|.
-    let cube = sq.mul(norm).scale(2.0 * rbar);
-    let d2 = dot.mul(dot);
-    let side = if dot.hi >= 0.0 {
-        d2.add(cube)
-    } else {
-        cube.add(d2.scale(-1.0))
-    };
+    let cube = (sq * norm).scale(2.0 * rbar);
+    let d2 = dot * dot;
+    let side = if dot.hi >= 0.0 { d2 + cube } else { cube - d2 };
     let m = if side.hi >= 0.0 { 1.0 } else { -1.0 };
-    let numerator = d2.add(cube.scale(m));
+    let numerator = d2 + cube.scale(m);
     let q = numerator.value() / (2.0 * sq.value());
     if !(q.is_finite() && x.is_finite() && v.is_finite()) {
         // Squares beyond f64 (the caller scales the data near 1): the plain form.

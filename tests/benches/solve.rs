@@ -15,6 +15,13 @@ fn family(name: &str, n: usize) -> Vec<(Vector3<f64>, Vector3<f64>, f64)> {
             "near_colinear" => (a, a * g.uniform(-2.0, 2.0) + b * 1e-9, 1.0),
             "extreme_ratio" => (a * 1e-6, b * 1e3, 1.0),
             "colinear" => (a, a * g.uniform(-2.0, 2.0), 1.0),
+            // On the 1-D switching curve along w0, with a velocity 1e-5
+            // across it (|J + sqrt 2| ~ 1e-5: the double-double finish).
+            "switching_surface" => {
+                let u = a.normalize();
+                let across = b - u * b.dot(&u);
+                (a, -u * (2.0 * a.norm()).sqrt() + across * 1e-5, 1.0)
+            }
             _ => (a, b, tangent::bench::BENCH_RBAR),
         })
         .collect()
@@ -26,7 +33,13 @@ fn bench_solve(c: &mut Criterion) {
         &Vector3::new(0.0, 1.0, 0.0),
         1.0,
     ); // build the table
-    for name in ["uniform", "near_colinear", "extreme_ratio", "colinear"] {
+    for name in [
+        "uniform",
+        "near_colinear",
+        "extreme_ratio",
+        "colinear",
+        "switching_surface",
+    ] {
         let cases = family(name, 1000);
         let mut k = 0;
         c.bench_function(&format!("solve_3d/{name}"), |b| {

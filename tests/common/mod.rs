@@ -578,7 +578,12 @@ fn continuation(
 /// (most data within 1e-2 of the switching surface, and near-colinear data
 /// whose shape is far from every grid point's).
 pub fn reference_time(w: [f64; 2], z: [f64; 2]) -> Option<(f64, f64)> {
-    let (wd, zd) = ([d(w[0]), d(w[1])], [d(z[0]), d(z[1])]);
+    reference_time_dd([d(w[0]), d(w[1])], [d(z[0]), d(z[1])])
+}
+
+/// [`reference_time`] on data given in double-double (3-D data reduced to
+/// the plane without the reduction's f64 rounding, [`reduce_dd`]).
+pub fn reference_time_dd(wd: [D; 2], zd: [D; 2]) -> Option<(f64, f64)> {
     // The data's J = z conj(w) / |w|^(3/2) = z / sqrt(wx).
     let sw = wd[0].sqrt();
     let jd = [zd[0] / sw, zd[1] / sw];
@@ -621,6 +626,38 @@ pub fn reference_time_from(
     rot: [f64; 2],
     p: [f64; 2],
 ) -> (f64, f64) {
+    reference_time_from_dd([d(w[0]), d(w[1])], [d(z[0]), d(z[1])], t, rot, p)
+}
+
+/// [`reference_time_from`] on data given in double-double.
+pub fn reference_time_from_dd(
+    w: [D; 2],
+    z: [D; 2],
+    t: f64,
+    rot: [f64; 2],
+    p: [f64; 2],
+) -> (f64, f64) {
     let u = [d(t * rot[0]), d(t * rot[1]), d(p[0]), d(p[1])];
-    finish(u, [d(w[0]), d(w[1])], [d(z[0]), d(z[1])])
+    finish(u, w, z)
+}
+
+/// The scaled planar data `(|w0|, 0)`, `(w0 . z0 / |w0|, z_perp)` over
+/// `rbar` of 3-D data, the first three in double-double from the components
+/// (the f64 reduction's rounding of them moves `T` by its condition next to
+/// the switching surface); `z_perp`, which does not cancel, as the f64
+/// reduction gives it.
+pub fn reduce_dd(
+    w0: &nalgebra::Vector3<f64>,
+    z0: &nalgebra::Vector3<f64>,
+    z_perp: f64,
+    rbar: f64,
+) -> ([D; 2], [D; 2]) {
+    let (mut sq, mut dot) = (d(0.0), d(0.0));
+    for i in 0..3 {
+        sq += d(w0[i]) * d(w0[i]);
+        dot += d(w0[i]) * d(z0[i]);
+    }
+    let norm = sq.sqrt();
+    let r = d(rbar);
+    ([norm / r, d(0.0)], [dot / norm / r, d(z_perp) / r])
 }
