@@ -29,9 +29,10 @@ enum Outcome {
     Failed(String),
 }
 
-/// Solves and verifies `n` cases of a family; at most `allowed` may be
-/// [`Outcome::SurfaceForwardError`]s, and none anything else.
-fn run_family(name: &str, n: usize, seed: u64, allowed: usize) {
+/// Solves and verifies `n` cases of a family: every one must verify (a
+/// rejection is reported as [`Outcome::SurfaceForwardError`] within 1e-2 of
+/// the switching surface, where there used to be some, else as a failure).
+fn run_family(name: &str, n: usize, seed: u64) {
     use rayon::prelude::*;
     let cases = family(name, n, seed);
     assert_eq!(
@@ -93,8 +94,8 @@ fn run_family(name: &str, n: usize, seed: u64, allowed: usize) {
         eprintln!("{why}");
     }
     assert!(
-        surface.len() <= allowed,
-        "{name}: {} cases rejected at the switching surface, at most {allowed} expected",
+        surface.is_empty(),
+        "{name}: {} cases rejected at the switching surface",
         surface.len()
     );
 }
@@ -104,7 +105,7 @@ fn run_family(name: &str, n: usize, seed: u64, allowed: usize) {
 #[test]
 fn every_family_verifies() {
     for (i, name) in FAMILIES.iter().enumerate() {
-        run_family(name, N, 1000 + i as u64, 0);
+        run_family(name, N, 1000 + i as u64);
     }
 }
 
@@ -113,8 +114,7 @@ macro_rules! ten_million {
         #[test]
         #[ignore = "10^7 cases: run with --ignored in release mode (a few minutes each)"]
         fn $name() {
-            let allowed = if $family == "switching_surface" { 40 } else { 0 };
-            run_family($family, 10_000_000, $seed, allowed);
+            run_family($family, 10_000_000, $seed);
         }
     )*};
 }

@@ -1,17 +1,24 @@
-//! The planar state equations next to the switching surface, with residuals
-//! in double-double.
+//! Planar solutions next to the switching surface, finished in
+//! double-double.
 //!
-//! Near the switching surface `T` is far more sensitive to the data than
-//! the shape equations can resolve in f64: the Jacobian of the state
-//! equations `z + v A(P) = 0`, `w - |v| v B(P) = 0` has a singular value of
-//! the order of `|J + sqrt 2|`, and a residual of one rounding of the moments
-//! moves `T` by that rounding over it (`T` off by up to 3e-12 relative at
-//! `|J + sqrt 2| = 1e-5`, against a double-double reference). Newton with
-//! the residual in double-double (the data from the components, the moments
-//! in closed form) and the Jacobian in f64 reaches the root of the equations
-//! for the data as given; each step contracts the error by the Jacobian's
-//! rounding times its condition, far below one while the condition is below
-//! `1e14`.
+//! There `T` depends on `Re(J + sqrt 2)`, about `|J + sqrt 2|^2`, which is
+//! below the rounding of `J` in f64: the f64 solver leaves `T` off by up to
+//! 1e-8 relative on the 1-D switching curve a little off colinear (and by
+//! 8e-11 at `|J + sqrt 2| = 1e-6`), with every f64 residual at rounding
+//! level. Here the reduced data (from the components), the moments and
+//! their derivatives (the closed forms of [`super::integrals`]) and Newton's
+//! residual, Jacobian and step are all in double-double:
+//!
+//! * on the shape equation `J(P) = J_data` (`v = T R` eliminated), in the
+//!   surface's coordinates `(ln|G|, Re G / |G|^2)`, `G = J + sqrt 2`, from
+//!   the f64 `P` and from `-P`: next to colinear the solution can sit on
+//!   either side of `|P| = infinity` (the control's turn a sliver at the end
+//!   of the move, or none), and the f64 solve may land on the wrong one;
+//! * then, where that leaves a state residual above rounding, on the four
+//!   state equations `z + v A(P) = 0`, `w - |v| v B(P) = 0` in `(v, 1/P)`.
+//!
+//! A result is taken only when it solves the state equations to far below
+//! f64's resolution of them; otherwise the caller keeps its f64 solution.
 
 use super::dd::Dd;
 use super::integrals::V2;
