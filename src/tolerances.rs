@@ -33,6 +33,23 @@ pub const STATE_REFINEMENT_BELOW: f64 = 1e-2;
 /// [`STATE_RESIDUAL`], the verification contract.
 pub const STATE_REFINED: f64 = 8e-12;
 
+/// The double-double finish next to the switching surface
+/// (`solver::precise`, residuals of the scaled state equations relative to
+/// the data's size): Newton on the four state equations has converged at
+/// this (their double-double floor is near `1e-31`).
+pub const PRECISE_STATE_CONVERGED: f64 = 1e-28;
+
+/// A shape solution of the double-double finish is taken as it is when its
+/// state residual is below this (the independent reference certifies a
+/// root at the same level).
+pub const PRECISE_STATE_ACCEPTED: f64 = 1e-26;
+
+/// A shape solution that the state equations cannot finish is still taken
+/// below this: 1e4 below f64's resolution of them. Where `|J + sqrt 2|` is
+/// near 1e-12 the shape's floor, which grows as `1/|J + sqrt 2|^2`, stops it
+/// there, and the reference certifies its `T`.
+pub const PRECISE_STATE_CLOSE: f64 = 1e-20;
+
 /// A costate slope `P = (p1, p2)` is near bang-bang when `p2^2` is below
 /// this times `|P|^2` (the costate line passes within `sqrt` of this of the
 /// origin, relative): there the moments curve sharply in `P`, Newton's last

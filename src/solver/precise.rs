@@ -190,18 +190,10 @@ const MAX_SLOW_STEPS: usize = 4;
 /// what moves `T` in f64.
 const SHAPE_CONVERGED_ROUNDINGS: f64 = 256.0;
 
-/// The state residual (relative to the data's size) at which the state
-/// formulation has converged (its floor is near `1e-31`).
-const STATE_CONVERGED: f64 = 1e-28;
-
-/// The state residual at which a shape solution is taken as it is.
-const STATE_ACCEPTED: f64 = 1e-26;
-
-/// The state residual below which a shape solution that the state
-/// equations cannot finish is still taken: 1e4 below f64's resolution of
-/// them (where `|G|` is near 1e-12 the shape's floor, which grows as
-/// `1/|G|^2`, leaves it there, and the reference certifies its `T`).
-const STATE_CLOSE: f64 = 1e-20;
+use crate::tolerances::{
+    PRECISE_STATE_ACCEPTED as STATE_ACCEPTED, PRECISE_STATE_CLOSE as STATE_CLOSE,
+    PRECISE_STATE_CONVERGED as STATE_CONVERGED,
+};
 
 /// A Newton iteration in double-double on unknowns `x`: `eval(x)` returns
 /// the residual's size and the step (or `None` where the closed forms do
@@ -258,7 +250,7 @@ pub(crate) struct Data {
 /// surface in double-double: Newton on the shape equation `J(P) = J_data`
 /// (`v` eliminated) from `P` and from `-P`, each result finished on the
 /// four state equations in `(v, 1/P)` where its state residual is above
-/// [`STATE_ACCEPTED`], and the state equations from `(v, P)` if no shape
+/// [`crate::tolerances::PRECISE_STATE_ACCEPTED`], and the state equations from `(v, P)` if no shape
 /// solve converges. `None` when nothing reaches its acceptance (or the
 /// closed forms do not apply: `|P| < 1/4`, or the costate line through the
 /// origin); the caller keeps its f64 solution then.
