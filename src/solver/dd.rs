@@ -67,6 +67,17 @@ impl Dd {
         }
     }
 
+    /// `a . b` of two f64 vectors, each product exact and the sum in
+    /// double-double.
+    pub fn dot<'a>(
+        a: impl IntoIterator<Item = &'a f64>,
+        b: impl IntoIterator<Item = &'a f64>,
+    ) -> Dd {
+        a.into_iter()
+            .zip(b)
+            .fold(Dd::ZERO, |acc, (x, y)| acc + Dd::product(*x, *y))
+    }
+
     /// The nearest f64.
     #[inline]
     pub fn value(self) -> f64 {

@@ -334,12 +334,7 @@ fn precise_data<const N: usize>(
     z_perp: f64,
 ) -> Option<precise::Data> {
     use dd::Dd;
-    let (sq, dot) = w0
-        .iter()
-        .zip(z0.iter())
-        .fold((Dd::ZERO, Dd::ZERO), |(sq, dot), (a, b)| {
-            (sq + Dd::product(*a, *a), dot + Dd::product(*a, *b))
-        });
+    let (sq, dot) = (Dd::dot(w0.iter(), w0.iter()), Dd::dot(w0.iter(), z0.iter()));
     let norm = sq.sqrt();
     let r = Dd::from(rbar);
     let (wx, z1) = (norm / r, dot / norm / r);

@@ -79,20 +79,11 @@ fn finish(v: f64, m: f64, q: f64, rbar: f64) -> BangBang {
 /// as `(D^2 + 2 m rbar S^(3/2)) / (2 S)`, `D = w0 . z0`, `S = |w0|^2`, so `T`
 /// keeps full relative accuracy for the data as given.
 pub fn solve_colinear(w0: &[f64], z0: &[f64], rbar: f64) -> BangBang {
-    let dot = w0
-        .iter()
-        .zip(z0)
-        .fold(Dd::from(0.0), |acc, (a, b)| acc + Dd::product(*a, *b));
-    let sq = w0
-        .iter()
-        .fold(Dd::from(0.0), |acc, a| acc + Dd::product(*a, *a));
+    let dot = Dd::dot(w0, z0);
+    let sq = Dd::dot(w0, w0);
     if sq.hi == 0.0 {
         // At the goal: the line is the velocity's, with no radicand to cancel.
-        let speed = z0
-            .iter()
-            .fold(Dd::from(0.0), |acc, a| acc + Dd::product(*a, *a))
-            .sqrt()
-            .value();
+        let speed = Dd::dot(z0, z0).sqrt().value();
         return solve_bound(0.0, speed, rbar);
     }
     let norm = sq.sqrt();
