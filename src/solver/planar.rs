@@ -16,6 +16,7 @@
 //! `w = 0` or `z = 0` (where `J` has a pole or a zero).
 
 use super::integrals::{FullMoments, Line, V2};
+use super::start_fit::Fitted;
 use super::table;
 use crate::tolerances;
 use nalgebra::Complex;
@@ -49,6 +50,22 @@ impl Shape {
     #[inline]
     pub fn eta_of(y: f64) -> f64 {
         (0.25 * y).tan().ln()
+    }
+
+    /// The unknowns of a costate slope `P` with `Im P != 0` or `P > -1`
+    /// (the inverse of [`Shape::p`]), for starts that come as `P`.
+    pub fn of_p(p: V2) -> Shape {
+        let f = C64::new(1.0 + p[0], p[1]);
+        let y = f.im.atan2(f.re);
+        let y = if y < 0.0 {
+            y + 2.0 * std::f64::consts::PI
+        } else {
+            y
+        };
+        Shape {
+            xi: 0.5 * f.norm_sqr().ln(),
+            eta: Shape::eta_of(y),
+        }
     }
 
     /// `P`, `f = 1 + P` and `dy/deta`, from one `exp` for each unknown and
@@ -120,10 +137,11 @@ pub(crate) fn near_bang_bang(p: V2) -> bool {
     p[1] * p[1] < tolerances::NEAR_BANG_BANG * (p[0] * p[0] + p[1] * p[1])
 }
 
-/// Evaluates `G = J(P) + sqrt 2` and its Jacobian in `(xi, eta)`.
-pub(crate) fn eval(shape: Shape) -> Eval {
-    let geo = shape.geometry();
-    let m = Line::new(geo.p).full();
+/// `G = J(P) + sqrt 2` with its derivatives in `P` (`dJ/dPx`, `dJ/dPy`) and
+/// the moments, at one `P`.
+#[inline]
+pub(crate) fn eval_p(p: V2) -> (C64, [C64; 2], FullMoments) {
+    let m = Line::new(p).full();
     let a = cx(m.a);
     let b = cx(m.b);
     let nb2 = b.norm_sqr();
@@ -139,12 +157,19 @@ pub(crate) fn eval(shape: Shape) -> Eval {
         let bdb = b.re * db.re + b.im * db.im;
         *djc = -(da * b.conj() + a * db.conj()) * k + j * (c * bdb);
     }
+    (j + SQRT_2, dj, m)
+}
+
+/// Evaluates `G = J(P) + sqrt 2` and its Jacobian in `(xi, eta)`.
+pub(crate) fn eval(shape: Shape) -> Eval {
+    let geo = shape.geometry();
+    let (g, dj, m) = eval_p(geo.p);
     // dP/dxi = f, dP/dy = i f.
     let (f, dy_deta) = (geo.f, geo.dy_deta);
     let dxi = dj[0] * f.re + dj[1] * f.im;
     let dy = -dj[0] * f.im + dj[1] * f.re;
     Eval {
-        g: j + SQRT_2,
+        g,
         dg: [dxi, dy * dy_deta],
         moments: m,
         p: geo.p,
@@ -152,10 +177,59 @@ pub(crate) fn eval(shape: Shape) -> Eval {
     }
 }
 
+/// `v + (dv/dP) dp`: a moment corrected to first order in a step of `P`.
+#[inline]
+fn first_order(v: V2, d: &super::integrals::M2, dp: C64) -> V2 {
+    [
+        v[0] + d[0][0] * dp.re + d[0][1] * dp.im,
+        v[1] + d[1][0] * dp.re + d[1][1] * dp.im,
+    ]
+}
+
+/// One Newton step in `P` itself from a start accurate to
+/// [`tolerances::NEWTON_FINAL_STEP`] (the fitted starts), with `P`, `A`
+/// and `B` corrected to first order instead of re-evaluated: the same step,
+/// to first order, as [`newton`]'s last one in `(xi, eta)`, without the
+/// exponentials that map those to `P`. `None` when the start is not close
+/// enough for that (the caller runs [`newton`]).
+#[inline]
+pub(crate) fn newton_from_p(g_d: C64, p: V2) -> Option<Converged> {
+    let gd_norm = g_d.norm_sqr().sqrt();
+    if !(gd_norm > 1e-3) || near_bang_bang(p) {
+        return None;
+    }
+    let inv_gd = 1.0 / g_d;
+    let (g, dj, m) = eval_p(p);
+    let r = g * inv_gd - 1.0;
+    let rn = r.norm_sqr().sqrt();
+    if !(rn < tolerances::NEWTON_FINAL_STEP) {
+        return None;
+    }
+    let (sx, sy) = shape_step(dj[0] * inv_gd, dj[1] * inv_gd, r)?;
+    let dp = C64::new(sx, sy);
+    // The step in log(1 + P) = xi + i y, as [`newton`] bounds it.
+    let f2 = (1.0 + p[0]) * (1.0 + p[0]) + p[1] * p[1];
+    if !(dp.norm_sqr() < 1e-8 * f2) {
+        return None;
+    }
+    let p1 = [p[0] + sx, p[1] + sy];
+    Some(Converged {
+        shape: None,
+        p: p1,
+        a: first_order(m.a, &m.da, dp),
+        b: first_order(m.b, &m.db, dp),
+        residual: rn * rn,
+        iterations: 1,
+        converged: true,
+    })
+}
+
 /// Result of the Newton iteration.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Converged {
-    pub shape: Shape,
+    /// The unknowns, where the iteration ran in them (`None` after
+    /// [`newton_from_p`]; [`Converged::shape`] has them either way).
+    shape: Option<Shape>,
     /// `P` at the solution.
     pub p: V2,
     /// `A(P)`.
@@ -165,6 +239,13 @@ pub(crate) struct Converged {
     pub residual: f64,
     pub iterations: usize,
     pub converged: bool,
+}
+
+impl Converged {
+    /// The unknowns at the result.
+    pub(crate) fn shape(&self) -> Shape {
+        self.shape.unwrap_or_else(|| Shape::of_p(self.p))
+    }
 }
 
 /// `J_data + sqrt 2` for the scaled planar data `w = (wx, 0)`, `wx > 0`,
@@ -248,20 +329,14 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
             // and correct P, A and B to first order instead of re-evaluating.
             let dp = ev.dp[0] * sx + ev.dp[1] * se;
             let m = &ev.moments;
-            let lin = |v: V2, d: &super::integrals::M2| {
-                [
-                    v[0] + d[0][0] * dp.re + d[0][1] * dp.im,
-                    v[1] + d[1][0] * dp.re + d[1][1] * dp.im,
-                ]
-            };
             return Converged {
-                shape: Shape {
+                shape: Some(Shape {
                     xi: shape.xi + sx,
                     eta: shape.eta + se,
-                },
+                }),
                 p: [ev.p[0] + dp.re, ev.p[1] + dp.im],
-                a: lin(m.a, &m.da),
-                b: lin(m.b, &m.db),
+                a: first_order(m.a, &m.da, dp),
+                b: first_order(m.b, &m.db, dp),
                 residual: rn * rn,
                 iterations: it,
                 converged: true,
@@ -307,7 +382,7 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
     }
     let floor = noise(&ev, shape, gd_norm);
     Converged {
-        shape,
+        shape: Some(shape),
         p: ev.p,
         a: ev.moments.a,
         b: ev.moments.b,
@@ -377,16 +452,23 @@ pub(crate) fn solve_shape_from_table(g_d: C64) -> Converged {
 }
 
 fn solve_shape_with(g_d: C64, fitted: bool) -> Converged {
-    let n2 = g_d.norm_sqr();
-    let (norm, rho) = (n2.sqrt(), 0.5 * n2.ln());
-    let mut start = table::pole_start(g_d)
-        .or_else(|| {
-            fitted
-                .then(|| super::start_fit::start(g_d, norm, rho))
-                .flatten()
-        })
-        .unwrap_or_else(|| table::start(g_d));
-    if let Some(edge) = table::edge_start(g_d) {
+    let edge = table::edge_start(g_d);
+    let mut start = match table::pole_start(g_d) {
+        Some(pole) => pole,
+        None => match fitted.then(|| super::start_fit::start(g_d)).flatten() {
+            Some(Fitted::Slope(p)) => {
+                if edge.is_none() {
+                    if let Some(c) = newton_from_p(g_d, p) {
+                        return c;
+                    }
+                }
+                Shape::of_p(p)
+            }
+            Some(Fitted::Shape(shape)) => shape,
+            None => table::start(g_d),
+        },
+    };
+    if let Some(edge) = edge {
         // Near the switching surface both charts offer a start: take the one
         // with the smaller residual.
         let miss = |s: Shape| (eval(s).g / g_d - 1.0).norm_sqr();
@@ -429,7 +511,7 @@ fn solve_shape_with(g_d: C64, fitted: bool) -> Converged {
     for k in (0..=steps).rev() {
         let g = g_d * 10f64.powf(lift * k as f64 / steps.max(1) as f64);
         let last = newton(g, shape);
-        shape = last.shape;
+        shape = last.shape();
         if k == 0 {
             if last.converged {
                 return last;
@@ -442,7 +524,7 @@ fn solve_shape_with(g_d: C64, fitted: bool) -> Converged {
         // pi/2 to first order whatever the position along the collapsed set;
         // kappa = Re G / |G|^2 resolves that position. Newton in these
         // coordinates gets close enough for the refinement on the state.
-        keep(newton_kappa(g_d, c.shape));
+        keep(newton_kappa(g_d, c.shape()));
     }
     best
 }
@@ -503,7 +585,7 @@ fn newton_kappa(g_d: C64, start: Shape) -> Converged {
     // Report the residual in the usual (log) measure.
     let q = ev.g / g_d;
     Converged {
-        shape,
+        shape: Some(shape),
         p: ev.p,
         a: ev.moments.a,
         b: ev.moments.b,

@@ -8,26 +8,34 @@
 //! `theta <= pi/2` and its inverse `cot(theta / 2) = (|G| - Re G) / |Im G|`
 //! above, both in `[0, 1]` and both one division. Over
 //! `rho in [FIT_RHO_MIN, FIT_RHO_MIN + FIT_ROWS FIT_RHO_STEP)` each half is
-//! cut into `FIT_ROWS x FIT_COLS / 2` cells, and on each the unknowns
-//! `(xi, eta)` (for `Im G >= 0`; the other half reflects) are a tensor
-//! Chebyshev series of degree [`DEGREE`] in both coordinates,
-//! interpolating the exact solutions at the cell's Chebyshev points. A cell
-//! is kept only when its fit's shape residual `|G(fit) / G_data - 1|`,
-//! sampled at random points, is below [`FIT_RESIDUAL`]; the others (the bang-bang
-//! edges `theta -> 0, pi`, where the map is not smooth, and the fold about
-//! `theta = pi/2` for `rho < 0`, where it is steep) are marked by a NaN
-//! first coefficient and the caller uses the table. The fit only saves work:
-//! Newton checks its residual like any other start's.
+//! cut into `FIT_ROWS x FIT_COLS / 2` cells, and on each the costate slope
+//! `P` itself (for `Im G >= 0`; the other half conjugates) is a Chebyshev
+//! series in both coordinates: the interpolant of degree [`DEGREE`] in each
+//! at the cell's Chebyshev points, truncated to total degree
+//! [`TOTAL_DEGREE`] (the terms dropped are below the fit's accuracy on
+//! nearly every cell, and the sum is a quarter shorter). Fitting `P` rather
+//! than the Newton unknowns `(xi, eta)` saves the two exponentials that map
+//! those to `P`: [`super::planar::newton_from_p`] takes its one step in `P`.
+//! A cell keeps its fit of `P` when the fit's shape residual
+//! `|G(fit) / G_data - 1|`, sampled at random points, is below
+//! [`FIT_RESIDUAL`] (1140 cells), else the same fit of `(xi, eta)` when
+//! that one is (10 cells about the fold), else none (the bang-bang edges
+//! `theta -> 0, pi`, where the map is not smooth, and the fold about
+//! `theta = pi/2` for `rho < 0`, where it is steep), and the caller then
+//! uses the table. The fit only saves work: Newton checks its residual like
+//! any other start's.
 //!
 //! The first column, where data are near colinear, is cut again in
 //! `ln(column)` (see [`EDGE_SUB`]). On the `tangent bench` distribution 99.7%
 //! of the solves start from a fit and finish after one evaluation.
 //!
-//! The coefficients are compiled in (`start_fit.bin`, 1.6 MB of
-//! little-endian `f64`, cell by cell, `(DEGREE + 1)^2` pairs each); the test
+//! The coefficients are compiled in (`start_fit.bin`, 1.3 MB of
+//! little-endian `f64`, cell by cell, [`CELL_STRIDE`] pairs each: the
+//! header `[kind, 0]`, then the coefficients in the order of [`sum`]); the test
 //! `embedded_fit_is_the_builders_output` rebuilds them and compares
 //! (`TANGENT_REGENERATE_TABLES=1` rewrites the file).
 
+use super::integrals::V2;
 use super::planar::Shape;
 use super::table::{pairs_of, Aligned};
 use nalgebra::Complex;
@@ -37,6 +45,25 @@ use std::f64::consts::PI;
 /// Degree of the Chebyshev series in each coordinate.
 pub(crate) const DEGREE: usize = 8;
 const TERMS: usize = DEGREE + 1;
+/// Terms `T_p(x) T_q(y)` kept: `p + q <= TOTAL_DEGREE`.
+pub(crate) const TOTAL_DEGREE: usize = 11;
+/// Coefficient pairs per cell: for each `p`, `q` up to
+/// `min(DEGREE, TOTAL_DEGREE - p)`.
+pub(crate) const CELL_TERMS: usize = {
+    let mut n = 0;
+    let mut p = 0;
+    while p < TERMS {
+        n += row_terms(p);
+        p += 1;
+    }
+    n
+};
+
+/// Terms kept in row `p` of a cell's series.
+const fn row_terms(p: usize) -> usize {
+    let q = TOTAL_DEGREE - p;
+    (if q < DEGREE { q } else { DEGREE }) + 1
+}
 /// Lower end of the fitted `rho` range.
 const FIT_RHO_MIN: f64 = -1.0;
 /// Height of a cell in `rho`.
@@ -136,32 +163,72 @@ fn locate(rho: f64, col: f64) -> Option<(usize, f64, f64)> {
     Some((i * FIT_COLS + j, x, 2.0 * (col - j as f64) - 1.0))
 }
 
-/// The unknowns from a cell's series value `v` at column `col`: edge cells
-/// hold `eta / tan(theta / 2)`.
+/// Pairs per cell: a header `[kind, 0]` (see [`Kind`]), then the
+/// [`CELL_TERMS`] coefficient pairs.
+pub(crate) const CELL_STRIDE: usize = CELL_TERMS + 1;
+
+/// What a cell's series gives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kind {
+    /// No fit met the bound: the table's start is used.
+    None = 0,
+    /// The costate slope `P` (edge cells: `Im P / tan(theta / 2)`).
+    Slope = 1,
+    /// The Newton unknowns `(xi, eta)` (edge cells: `eta / tan(theta / 2)`),
+    /// where `P` fits less well (about the fold).
+    Shape = 2,
+}
+
+impl Kind {
+    #[inline]
+    fn of(header: f64) -> Kind {
+        if header == 1.0 {
+            Kind::Slope
+        } else if header == 2.0 {
+            Kind::Shape
+        } else {
+            Kind::None
+        }
+    }
+}
+
+/// A fitted start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Fitted {
+    /// The costate slope `P`.
+    Slope(V2),
+    /// The Newton unknowns.
+    Shape(Shape),
+}
+
+/// A cell's series value `v` at column `col` as its quantity: in edge
+/// cells the second component is held divided by `tan(theta / 2)`.
 #[inline]
-fn unknowns(cell: usize, v: [f64; 2], col: f64) -> Shape {
-    Shape {
-        xi: v[0],
-        eta: if cell >= MAIN_CELLS {
+fn value(cell: usize, v: [f64; 2], col: f64) -> [f64; 2] {
+    [
+        v[0],
+        if cell >= MAIN_CELLS {
             v[1] * (col / HALF as f64)
         } else {
             v[1]
         },
-    }
+    ]
 }
 
-/// Sums the series of one cell (`pair(k)` gives coefficient `k = p TERMS + q`
-/// of `T_p(x) T_q(y)`).
+/// Sums the series of one cell: `coef` holds, row by row, the
+/// coefficients of `T_p(x) T_q(y)` for `q < row_terms(p)`.
 #[inline]
-fn sum(pair: impl Fn(usize) -> [f64; 2], x: f64, y: f64) -> [f64; 2] {
+fn sum(coef: &[[f64; 2]; CELL_TERMS], x: f64, y: f64) -> [f64; 2] {
     let (tx, ty) = (chebyshev(x), chebyshev(y));
     let mut v = [0.0; 2];
+    let mut k = 0;
     for (p, txp) in tx.iter().enumerate() {
         let mut row = [0.0; 2];
-        for (q, tyq) in ty.iter().enumerate() {
-            let c = pair(p * TERMS + q);
+        for tyq in &ty[..row_terms(p)] {
+            let c = coef[k];
             row[0] += c[0] * tyq;
             row[1] += c[1] * tyq;
+            k += 1;
         }
         v[0] += row[0] * txp;
         v[1] += row[1] * txp;
@@ -169,22 +236,31 @@ fn sum(pair: impl Fn(usize) -> [f64; 2], x: f64, y: f64) -> [f64; 2] {
     v
 }
 
-/// The fitted start for `G` with `norm = |G|` and `rho = ln|G|` (reflected
-/// for `Im G < 0`), or `None` outside the fitted range or in a cell without
+/// The fitted start for `G` (reflected for `Im G < 0`: `P` conjugated,
+/// `eta` negated), or `None` outside the fitted range or in a cell without
 /// a fit.
 #[inline]
-pub(crate) fn start(g: Complex<f64>, norm: f64, rho: f64) -> Option<Shape> {
+pub(crate) fn start(g: Complex<f64>) -> Option<Fitted> {
+    let n2 = g.norm_sqr();
+    let (norm, rho) = (n2.sqrt(), 0.5 * n2.ln());
     let col = column(g, norm);
     let (cell, x, y) = locate(rho, col)?;
-    let base = cell * TERMS * TERMS;
-    let coef: &[[f64; 2]; TERMS * TERMS] = FIT.get(base..base + TERMS * TERMS)?.try_into().ok()?;
-    if coef[0][0].is_nan() {
+    let base = cell * CELL_STRIDE;
+    let cell_pairs = FIT.get(base..base + CELL_STRIDE)?;
+    let kind = Kind::of(cell_pairs[0][0]);
+    if kind == Kind::None {
         return None;
     }
-    Some(super::table::reflected(
-        unknowns(cell, sum(|k| coef[k], x, y), col),
-        g,
-    ))
+    let coef: &[[f64; 2]; CELL_TERMS] = cell_pairs[1..].try_into().ok()?;
+    let v = value(cell, sum(coef, x, y), col);
+    let sign = if g.im < 0.0 { -1.0 } else { 1.0 };
+    Some(match kind {
+        Kind::Slope => Fitted::Slope([v[0], sign * v[1]]),
+        _ => Fitted::Shape(Shape {
+            xi: v[0],
+            eta: sign * v[1],
+        }),
+    })
 }
 
 #[cfg(test)]
@@ -192,7 +268,7 @@ pub(crate) mod build {
     //! The builder of the embedded fits.
     use super::*;
     use crate::rng::SplitMix64;
-    use crate::solver::planar::{eval, solve_shape_from_table};
+    use crate::solver::planar::{eval, eval_p, solve_shape_from_table};
 
     /// `(rho, column)` at local coordinates `(x, y)` of cell `k`.
     fn point(k: usize, x: f64, y: f64) -> (f64, f64) {
@@ -214,72 +290,112 @@ pub(crate) mod build {
         Complex::from_polar(rho.exp(), theta_of_column(col))
     }
 
-    /// The largest sampled shape residual of `coef` on cell `k`.
-    pub(crate) fn sampled_residual(k: usize, coef: &[[f64; 2]], samples: usize, seed: u64) -> f64 {
+    /// The largest sampled shape residual of `coef`, a series of `kind`,
+    /// on cell `k`.
+    pub(crate) fn sampled_residual(
+        k: usize,
+        kind: Kind,
+        coef: &[[f64; 2]; CELL_TERMS],
+        samples: usize,
+        seed: u64,
+    ) -> f64 {
         let mut g = SplitMix64::new(seed ^ k as u64);
         let mut worst: f64 = 0.0;
         for _ in 0..samples {
             let (x, y) = (g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0));
             let at = point(k, x, y);
-            let shape = unknowns(k, sum(|c| coef[c], x, y), at.1);
-            let r = (eval(shape).g / target(at) - 1.0).norm();
+            let v = value(k, sum(coef, x, y), at.1);
+            let g_fit = match kind {
+                Kind::Slope => eval_p(v).0,
+                _ => {
+                    eval(Shape {
+                        xi: v[0],
+                        eta: v[1],
+                    })
+                    .g
+                }
+            };
+            let r = (g_fit / target(at) - 1.0).norm();
             worst = worst.max(if r.is_finite() { r } else { f64::INFINITY });
         }
         worst
     }
 
-    /// Every cell's coefficients, NaN-marked where the fit is not kept.
+    /// The kept coefficients (total degree at most [`TOTAL_DEGREE`], in the
+    /// order of [`sum`]) of the interpolant of `values` at the Chebyshev
+    /// points (a 2-D discrete cosine transform).
+    fn interpolant(values: &[[f64; 2]; TERMS * TERMS]) -> [[f64; 2]; CELL_TERMS] {
+        let mut kept = [[0.0; 2]; CELL_TERMS];
+        let mut n = 0;
+        for p in 0..TERMS {
+            for q in 0..row_terms(p) {
+                let mut s = [0.0; 2];
+                for i in 0..TERMS {
+                    let ci = (PI * p as f64 * (i as f64 + 0.5) / TERMS as f64).cos();
+                    for j in 0..TERMS {
+                        let cj = (PI * q as f64 * (j as f64 + 0.5) / TERMS as f64).cos();
+                        s[0] += values[i * TERMS + j][0] * ci * cj;
+                        s[1] += values[i * TERMS + j][1] * ci * cj;
+                    }
+                }
+                let f = (if p == 0 { 1.0 } else { 2.0 }) * (if q == 0 { 1.0 } else { 2.0 })
+                    / (TERMS * TERMS) as f64;
+                kept[n] = [s[0] * f, s[1] * f];
+                n += 1;
+            }
+        }
+        kept
+    }
+
+    /// Every cell: its header and coefficients. A cell takes the fit of `P`
+    /// where that meets [`FIT_RESIDUAL`], else the fit of `(xi, eta)`,
+    /// else none (header kind 0, coefficients zero).
     pub(crate) fn build() -> Vec<[f64; 2]> {
         let nodes: Vec<f64> = (0..TERMS)
             .map(|k| (PI * (k as f64 + 0.5) / TERMS as f64).cos())
             .collect();
-        let mut out = Vec::with_capacity(CELLS * TERMS * TERMS);
+        let mut out = Vec::with_capacity(CELLS * CELL_STRIDE);
         for k in 0..CELLS {
-            let mut values = [[0.0; 2]; TERMS * TERMS];
+            let mut slopes = [[0.0; 2]; TERMS * TERMS];
+            let mut shapes = [[0.0; 2]; TERMS * TERMS];
             let mut solved = true;
             for (i, xi) in nodes.iter().enumerate() {
                 for (j, yj) in nodes.iter().enumerate() {
                     let at = point(k, *xi, *yj);
                     let c = solve_shape_from_table(target(at));
                     solved &= c.converged;
-                    values[i * TERMS + j] = if k < MAIN_CELLS {
-                        [c.shape.xi, c.shape.eta]
+                    let shape = c.shape();
+                    // Edge cells hold the second component over tan(theta / 2).
+                    let t = if k < MAIN_CELLS {
+                        1.0
                     } else {
-                        [c.shape.xi, c.shape.eta / (at.1 / HALF as f64)]
+                        at.1 / HALF as f64
                     };
+                    slopes[i * TERMS + j] = [c.p[0], c.p[1] / t];
+                    shapes[i * TERMS + j] = [shape.xi, shape.eta / t];
                 }
             }
-            // Coefficients of the interpolant (a 2-D discrete cosine transform).
-            let mut coef = vec![[0.0; 2]; TERMS * TERMS];
-            for p in 0..TERMS {
-                for q in 0..TERMS {
-                    let mut s = [0.0; 2];
-                    for i in 0..TERMS {
-                        let ci = (PI * p as f64 * (i as f64 + 0.5) / TERMS as f64).cos();
-                        for j in 0..TERMS {
-                            let cj = (PI * q as f64 * (j as f64 + 0.5) / TERMS as f64).cos();
-                            s[0] += values[i * TERMS + j][0] * ci * cj;
-                            s[1] += values[i * TERMS + j][1] * ci * cj;
-                        }
-                    }
-                    let f = (if p == 0 { 1.0 } else { 2.0 }) * (if q == 0 { 1.0 } else { 2.0 })
-                        / (TERMS * TERMS) as f64;
-                    coef[p * TERMS + q] = [s[0] * f, s[1] * f];
-                }
-            }
-            if !(solved && sampled_residual(k, &coef, 64, 1) < FIT_RESIDUAL) {
-                coef[0] = [f64::NAN, f64::NAN];
-            }
+            let chosen = [(Kind::Slope, &slopes), (Kind::Shape, &shapes)]
+                .into_iter()
+                .map(|(kind, values)| (kind, interpolant(values)))
+                .find(|(kind, coef)| {
+                    solved && sampled_residual(k, *kind, coef, 64, 1) < FIT_RESIDUAL
+                });
+            let (kind, coef) = chosen.unwrap_or((Kind::None, [[0.0; 2]; CELL_TERMS]));
+            out.push([kind as u8 as f64, 0.0]);
             out.extend_from_slice(&coef);
         }
         out
     }
 
-    /// Cells with a fit.
-    pub(crate) fn kept(fit: &[[f64; 2]]) -> usize {
-        (0..CELLS)
-            .filter(|k| !fit[k * TERMS * TERMS][0].is_nan())
-            .count()
+    /// Cells with a fit of each kind: `(slope, shape)`.
+    pub(crate) fn kept(fit: &[[f64; 2]]) -> (usize, usize) {
+        let count = |kind: Kind| {
+            (0..CELLS)
+                .filter(|k| Kind::of(fit[k * CELL_STRIDE][0]) == kind)
+                .count()
+        };
+        (count(Kind::Slope), count(Kind::Shape))
     }
 }
 
@@ -292,11 +408,10 @@ mod tests {
     fn embedded_fit_is_the_builders_output() {
         let t0 = std::time::Instant::now();
         let built = build();
+        let (slopes, shapes) = kept(&built);
         eprintln!(
-            "fit built in {:?}: {} of {} cells kept",
+            "fit built in {:?}: of {CELLS} cells {slopes} fit P and {shapes} (xi, eta)",
             t0.elapsed(),
-            kept(&built),
-            CELLS
         );
         let path =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/solver/start_fit.bin");
@@ -308,13 +423,12 @@ mod tests {
             std::fs::write(&path, bytes).expect("write the fit");
             return;
         }
-        // Kept cells agree to 1e-9 (the platform's exp and ln may round
-        // differently), and the same cells are kept.
+        // Coefficients agree to 1e-9 (the platform's exp and ln may round
+        // differently), and every cell has the same kind of fit.
         let same = FIT.len() == built.len()
             && built.iter().enumerate().all(|(k, b)| {
                 let e = FIT[k];
-                (e[0].is_nan() && b[0].is_nan())
-                    || ((e[0] - b[0]).abs() <= 1e-9 && (e[1] - b[1]).abs() <= 1e-9)
+                (e[0] - b[0]).abs() <= 1e-9 && (e[1] - b[1]).abs() <= 1e-9
             });
         if !same {
             let new = path.with_extension("bin.new");
@@ -323,39 +437,47 @@ mod tests {
         }
     }
 
+    /// The coefficients of cell `k` and its kind.
+    fn cell(k: usize) -> (Kind, [[f64; 2]; CELL_TERMS]) {
+        let base = k * CELL_STRIDE;
+        (
+            Kind::of(FIT[base][0]),
+            FIT[base + 1..base + CELL_STRIDE].try_into().unwrap(),
+        )
+    }
+
     /// Every kept cell meets its bound at points the builder did not sample.
     #[test]
     fn kept_cells_are_accurate_at_fresh_points() {
-        let n = CELLS;
         let mut worst: f64 = 0.0;
-        let mut cells = 0;
-        for k in 0..n {
-            let base = k * TERMS * TERMS;
-            if FIT[base][0].is_nan() {
-                continue;
+        let mut cells = [0; 3];
+        for k in 0..CELLS {
+            let (kind, coef) = cell(k);
+            cells[kind as usize] += 1;
+            if kind != Kind::None {
+                worst = worst.max(sampled_residual(k, kind, &coef, 32, 99));
             }
-            cells += 1;
-            let coef: Vec<[f64; 2]> = (0..TERMS * TERMS).map(|c| FIT[base + c]).collect();
-            worst = worst.max(sampled_residual(k, &coef, 32, 99));
         }
-        eprintln!("{cells} kept cells, worst fresh residual {worst:e}");
-        // The README's figure.
-        assert_eq!(cells, 1150, "kept cells of {n}");
+        eprintln!("kept cells (none, P, (xi, eta)): {cells:?}, worst fresh residual {worst:e}");
+        // The README's figures.
+        assert_eq!(cells, [CELLS - 1150, 1140, 10], "cells of each kind");
         assert!(worst < 2e-9, "{worst:e}");
     }
 
-    /// A cell whose coefficients are disturbed fails the residual check.
+    /// A cell whose coefficients are disturbed fails the residual check, for
+    /// either kind of fit.
     #[test]
     fn a_disturbed_fit_is_caught() {
-        let k = (0..CELLS)
-            .find(|k| !FIT[k * TERMS * TERMS][0].is_nan())
-            .expect("a kept cell");
-        let mut coef: Vec<[f64; 2]> = (0..TERMS * TERMS)
-            .map(|c| FIT[k * TERMS * TERMS + c])
-            .collect();
-        assert!(sampled_residual(k, &coef, 16, 5) < FIT_RESIDUAL);
-        coef[TERMS + 1][0] += 1e-6;
-        assert!(sampled_residual(k, &coef, 16, 5) > 1e-8);
+        for kind in [Kind::Slope, Kind::Shape] {
+            let k = (0..CELLS)
+                .find(|&k| cell(k).0 == kind)
+                .expect("a cell of each kind");
+            let mut coef = cell(k).1;
+            assert!(sampled_residual(k, kind, &coef, 16, 5) < FIT_RESIDUAL);
+            // The coefficient of T_1(x) T_1(y) (row 0 holds TERMS of them).
+            coef[TERMS + 1][0] += 1e-6;
+            assert!(sampled_residual(k, kind, &coef, 16, 5) > 1e-8);
+        }
     }
 
     #[test]
@@ -397,7 +519,7 @@ mod tests {
                 let red = reduce(w0, z0);
                 let r = crate::bench::BENCH_RBAR;
                 let g = crate::solver::planar::g_data(red.w[0] / r, [red.z[0] / r, red.z[1] / r]);
-                start(g, g.norm(), g.norm().ln()).is_some()
+                start(g).is_some()
             })
             .count();
         eprintln!("{inside} of {} bench cases start from the fit", cases.len());

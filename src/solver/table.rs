@@ -406,7 +406,10 @@ impl Table<Vec<[f64; 2]>> {
                 },
                 BUILD,
             );
-            c.converged.then_some([c.shape.xi, c.shape.eta])
+            c.converged.then_some({
+                let s = c.shape();
+                [s.xi, s.eta]
+            })
         };
         for k in 0..n {
             if let Some((s, _)) = seed[k] {
