@@ -201,6 +201,32 @@ pub(crate) enum Fitted {
     Shape(Shape),
 }
 
+impl Fitted {
+    /// The start of `kind` whose components are `v`, `None` for no fit.
+    #[inline]
+    fn of(kind: Kind, v: [f64; 2]) -> Option<Fitted> {
+        match kind {
+            Kind::None => None,
+            Kind::Slope => Some(Fitted::Slope(v)),
+            Kind::Shape => Some(Fitted::Shape(Shape {
+                xi: v[0],
+                eta: v[1],
+            })),
+        }
+    }
+
+    /// Moved to the half of `g` (the fits live on `Im G >= 0`): `P`
+    /// conjugated, or the shape [`super::table::reflected`], when `Im G < 0`.
+    #[inline]
+    fn reflected(self, g: Complex<f64>) -> Fitted {
+        match self {
+            Fitted::Slope(p) if g.im < 0.0 => Fitted::Slope([p[0], -p[1]]),
+            Fitted::Slope(p) => Fitted::Slope(p),
+            Fitted::Shape(s) => Fitted::Shape(super::table::reflected(s, g)),
+        }
+    }
+}
+
 /// A cell's series value `v` at column `col` as its quantity: in edge
 /// cells the second component is held divided by `tan(theta / 2)`.
 #[inline]
@@ -252,15 +278,7 @@ pub(crate) fn start(g: Complex<f64>) -> Option<Fitted> {
         return None;
     }
     let coef: &[[f64; 2]; CELL_TERMS] = cell_pairs[1..].try_into().ok()?;
-    let v = value(cell, sum(coef, x, y), col);
-    let sign = if g.im < 0.0 { -1.0 } else { 1.0 };
-    Some(match kind {
-        Kind::Slope => Fitted::Slope([v[0], sign * v[1]]),
-        _ => Fitted::Shape(Shape {
-            xi: v[0],
-            eta: sign * v[1],
-        }),
-    })
+    Fitted::of(kind, value(cell, sum(coef, x, y), col)).map(|f| f.reflected(g))
 }
 
 #[cfg(test)]
@@ -304,16 +322,10 @@ pub(crate) mod build {
         for _ in 0..samples {
             let (x, y) = (g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0));
             let at = point(k, x, y);
-            let v = value(k, sum(coef, x, y), at.1);
-            let g_fit = match kind {
-                Kind::Slope => eval_p(v).0,
-                _ => {
-                    eval(Shape {
-                        xi: v[0],
-                        eta: v[1],
-                    })
-                    .g
-                }
+            let g_fit = match Fitted::of(kind, value(k, sum(coef, x, y), at.1)) {
+                Some(Fitted::Slope(p)) => eval_p(p).0,
+                Some(Fitted::Shape(shape)) => eval(shape).g,
+                None => f64::NAN.into(),
             };
             let r = (g_fit / target(at) - 1.0).norm();
             worst = worst.max(if r.is_finite() { r } else { f64::INFINITY });
