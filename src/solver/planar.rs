@@ -177,6 +177,25 @@ pub(crate) fn eval(shape: Shape) -> Eval {
     }
 }
 
+/// Newton's last step is applied to first order (no re-evaluation) only
+/// where `|G_data|` is above this: closer to the switching surface the
+/// caller refines on the state equations anyway.
+const LINEAR_STEP_MIN_GD: f64 = 1e-3;
+
+/// ... and only for a step below this in the Newton unknowns (`xi` and
+/// `eta`, or `log(1 + P)` for a step taken in `P`), so that the step's
+/// second-order term stays below rounding.
+const LINEAR_STEP_MAX: f64 = 1e-4;
+
+/// Whether Newton's next step from residual `rn` at `P` may be taken to
+/// first order: the residual after it is of the order `rn^2`, and `P` is
+/// away from bang-bang (where the moments curve sharply) and `G_data` away
+/// from zero. The step's own size is checked against [`LINEAR_STEP_MAX`].
+#[inline]
+fn linear_last_step(rn: f64, p: V2, gd_norm: f64) -> bool {
+    rn < tolerances::NEWTON_FINAL_STEP && gd_norm > LINEAR_STEP_MIN_GD && !near_bang_bang(p)
+}
+
 /// `v + (dv/dP) dp`: a moment corrected to first order in a step of `P`.
 #[inline]
 fn first_order(v: V2, d: &super::integrals::M2, dp: C64) -> V2 {
@@ -195,21 +214,22 @@ fn first_order(v: V2, d: &super::integrals::M2, dp: C64) -> V2 {
 #[inline]
 pub(crate) fn newton_from_p(g_d: C64, p: V2) -> Option<Converged> {
     let gd_norm = g_d.norm_sqr().sqrt();
-    if !(gd_norm > 1e-3) || near_bang_bang(p) {
+    // Checked before the evaluation too, which is wasted where these fail.
+    if !(gd_norm > LINEAR_STEP_MIN_GD) || near_bang_bang(p) {
         return None;
     }
     let inv_gd = 1.0 / g_d;
     let (g, dj, m) = eval_p(p);
     let r = g * inv_gd - 1.0;
     let rn = r.norm_sqr().sqrt();
-    if !(rn < tolerances::NEWTON_FINAL_STEP) {
+    if !linear_last_step(rn, p, gd_norm) {
         return None;
     }
     let (sx, sy) = shape_step(dj[0] * inv_gd, dj[1] * inv_gd, r)?;
     let dp = C64::new(sx, sy);
-    // The step in log(1 + P) = xi + i y, as [`newton`] bounds it.
+    // The step in log(1 + P) = xi + i y: |dP| / |1 + P|.
     let f2 = (1.0 + p[0]) * (1.0 + p[0]) + p[1] * p[1];
-    if !(dp.norm_sqr() < 1e-8 * f2) {
+    if !(dp.norm_sqr() < LINEAR_STEP_MAX * LINEAR_STEP_MAX * f2) {
         return None;
     }
     let p1 = [p[0] + sx, p[1] + sy];
@@ -317,14 +337,7 @@ pub(crate) fn newton_limited(g_d: C64, start: Shape, limits: Limits) -> Converge
         let Some((sx, se)) = shape_step(ev.dg[0] * scale, ev.dg[1] * scale, r) else {
             break;
         };
-        // Near bang-bang (the costate line passing close to the origin) the
-        // moments curve sharply in P, so the first-order correction is not enough.
-        let regular = !near_bang_bang(ev.p);
-        if rn < tolerances::NEWTON_FINAL_STEP
-            && regular
-            && gd_norm > 1e-3
-            && sx.abs().max(se.abs()) < 1e-4
-        {
+        if linear_last_step(rn, ev.p, gd_norm) && sx.abs().max(se.abs()) < LINEAR_STEP_MAX {
             // Newton's error after this step is of the order rn^2: apply it
             // and correct P, A and B to first order instead of re-evaluating.
             let dp = ev.dp[0] * sx + ev.dp[1] * se;
