@@ -78,10 +78,18 @@ pub(crate) fn diff_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
     a.mul_add(b, -cd) + err
 }
 
-/// Power of two bringing the largest component of `v` near 1 (exact scaling).
+/// Largest components of the data (and of the perpendicular part) for
+/// which [`reduce`] needs no rescaling: with every largest component in
+/// `[2^-60, 2^60]`, no product or sum of squares it forms overflows or
+/// loses precision to underflow above the colinear threshold, so the
+/// exact power-of-two scaling would change nothing but the exponents.
+const UNSCALED_MIN: f64 = 8.673617379884035e-19; // 2^-60
+const UNSCALED_MAX: f64 = 1.152921504606847e18; // 2^60
+
+/// Whether a largest component `m` is in the range needing no rescaling.
 #[inline]
-fn unit_scale<const N: usize>(v: &SVector<f64, N>) -> (f64, f64) {
-    pow2_scale(v.amax())
+pub(crate) fn unscaled(m: f64) -> bool {
+    (UNSCALED_MIN..=UNSCALED_MAX).contains(&m)
 }
 
 /// The power of two `s` that brings `m >= 0` near 1, and `1 / s` (both
@@ -113,10 +121,41 @@ fn orthogonal<const N: usize>(b: &SVector<f64, N>) -> SVector<f64, N> {
     o / o.norm()
 }
 
+/// `|v|` for a vector whose largest component is `m`, rescaled by a power of
+/// two only where the sum of squares could underflow or overflow.
+#[inline]
+fn norm_of<const N: usize>(v: &SVector<f64, N>, m: f64) -> f64 {
+    if unscaled(m) {
+        v.norm()
+    } else {
+        let (s, inv_s) = pow2_scale(m);
+        (v * s).norm() * inv_s
+    }
+}
+
 /// Reduces `(w0, z0)` (finite) to the plane.
 pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Reduction<N> {
-    let ((sw, inv_sw), (sz, inv_sz)) = (unit_scale(w0), unit_scale(z0));
-    let (wh, zh) = (w0 * sw, z0 * sz);
+    let (mw, mz) = (w0.amax(), z0.amax());
+    // The usual data needs no rescaling; the branch is taken on a
+    // prediction, so the scale's exponent arithmetic stays off the chain.
+    if unscaled(mw) && unscaled(mz) {
+        reduce_scaled(w0, z0, 1.0, 1.0)
+    } else {
+        let ((sw, inv_sw), (sz, inv_sz)) = (pow2_scale(mw), pow2_scale(mz));
+        reduce_scaled(&(w0 * sw), &(z0 * sz), inv_sw, inv_sz)
+    }
+}
+
+/// [`reduce`] on copies `wh = w0 sw`, `zh = z0 sz` scaled by powers of two
+/// (their largest components near 1, or in the unscaled range), given
+/// `inv_sw = 1 / sw` and `inv_sz = 1 / sz`.
+#[inline(always)]
+fn reduce_scaled<const N: usize>(
+    wh: &SVector<f64, N>,
+    zh: &SVector<f64, N>,
+    inv_sw: f64,
+    inv_sz: f64,
+) -> Reduction<N> {
     let (nwh, nzh) = (wh.norm(), zh.norm());
     let line = |b1: SVector<f64, N>, w: f64, z: f64| {
         let mut tau = SMatrix::<f64, 2, N>::zeros();
@@ -145,7 +184,10 @@ pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Red
     if nwh == 0.0 {
         return line(zh / nzh, 0.0, nzh * inv_sz);
     }
-    let b1 = wh / nwh;
+    // Reciprocals of the norms, formed beside the perpendicular part (whose
+    // chain is the longer), so that what follows multiplies.
+    let inv_nwh = 1.0 / nwh;
+    let b1 = wh * inv_nwh;
     let nw = nwh * inv_sw;
     // perp = |w|^2 z - (w.z) w = sum_j w_j (z_i w_j - w_i z_j), on the scaled copies.
     let mut perp = SVector::<f64, N>::zeros();
@@ -158,10 +200,9 @@ pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Red
         }
         perp[i] = acc;
     }
-    // Scaled norm: the perpendicular part may be far below sqrt(MIN_POSITIVE).
-    let (sp, inv_sp) = pow2_scale(perp.amax());
-    let np = (perp * sp).norm() * inv_sp;
-    let z1 = b1.dot(&zh) * inv_sz;
+    // The perpendicular part may be far below sqrt(MIN_POSITIVE).
+    let np = norm_of(&perp, perp.amax());
+    let z1 = wh.dot(zh) * (inv_nwh * inv_sz);
     // |perp| = |w_hat|^2 |z_hat_perp|: below COLINEAR_DATA of |z_hat| the
     // data is solved as colinear. The minimum time differs from the 1-D one
     // by the square of that angle (relative) off the 1-D switching curve,
@@ -171,10 +212,10 @@ pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Red
     if np == 0.0 || nzh == 0.0 || np <= crate::tolerances::COLINEAR_DATA * nwh * nwh * nzh {
         return line(b1, nw, z1);
     }
-    let z2 = np / (nwh * nwh) * inv_sz;
+    let z2 = np * (inv_nwh * inv_nwh * inv_sz);
     let mut tau = SMatrix::<f64, 2, N>::zeros();
     tau.set_row(0, &b1.transpose());
-    tau.set_row(1, &(perp / np).transpose());
+    tau.set_row(1, &(perp * (1.0 / np)).transpose());
     Reduction {
         plane: Plane { tau },
         w: [nw, 0.0],

@@ -37,6 +37,10 @@ fn exponent(x: f64) -> i32 {
 /// and the result.
 #[inline]
 pub(crate) fn ldexp(mut x: f64, mut n: i32) -> f64 {
+    if n.unsigned_abs() <= 1000 {
+        // One step: the usual case, without the loop.
+        return x * f64::from_bits(((1023 + n) as u64) << 52);
+    }
     while n != 0 {
         let step = n.clamp(-1000, 1000);
         x *= f64::from_bits(((1023 + step) as u64) << 52);

@@ -265,6 +265,10 @@ fn check<const N: usize>(
     if N == 0 {
         return Err(InputError::UnsupportedDimension(0));
     }
+    if w0.iter().chain(z0.iter()).all(|x| x.is_finite()) && rbar > 0.0 && rbar.is_finite() {
+        // The usual case in one pass; the error below names the value.
+        return Ok(());
+    }
     for (field, v) in [("w0", w0), ("z0", z0)] {
         if let Some((index, &value)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
             return Err(InputError::NonFinite {
@@ -297,22 +301,24 @@ pub fn solve<const N: usize>(
     // Solved in units where rbar and the time scale are near 1 (exact
     // powers of two), so the whole f64 range solves alike.
     let scale = Scale::of(w0.amax(), z0.amax(), rbar);
-    let ws = w0.map(|x| scale.position(x));
-    let zs = z0.map(|x| scale.velocity(x));
-    let mut sol = solve_scaled(&ws, &zs, scale.bound(rbar))?;
-    sol.w0 = *w0;
-    sol.z0 = *z0;
-    sol.law.rbar = rbar;
-    sol.law.t_final = scale.time_back(sol.law.t_final);
-    sol.law.p = sol.law.p.map(|x| scale.rate_back(x));
-    if let Case::BangBang(b) = &mut sol.case {
+    let Scaled {
+        plane,
+        t_final,
+        e,
+        p,
+        rot,
+        mut case,
+    } = solve_scaled(w0, z0, rbar, &scale)?;
+    let t = scale.time_back(t_final);
+    let p = p.map(|x| scale.rate_back(x));
+    if let Case::BangBang(b) = &mut case {
         b.t_final = scale.time_back(b.t_final);
         b.s1 = scale.time_back(b.s1);
     }
-    let t = sol.law.t_final;
     let normal = t == 0.0 || (t.is_finite() && t >= f64::MIN_POSITIVE);
-    if !(normal && sol.law.p.iter().all(|x| x.is_finite())) {
-        // T (or the law's rate) overflows or falls below the normal range.
+    if !(normal && p.iter().all(|x| x.is_finite())) {
+        // T (or the law's rate) overflows or falls below the normal range,
+        // or the scaled solve left a non-finite value.
         let magnitude = w0.amax().max(z0.amax());
         return Err(InputError::OutOfRange {
             field: if w0.amax() >= z0.amax() { "w0" } else { "z0" },
@@ -320,7 +326,31 @@ pub fn solve<const N: usize>(
         }
         .into());
     }
-    Ok(sol)
+    // Built once, here: a copy of the whole solution between the scaled
+    // solve and this one cost more than the rescaling itself.
+    Ok(Solution {
+        w0: *w0,
+        z0: *z0,
+        plane,
+        law: TangentLaw {
+            e,
+            p,
+            t_final: t,
+            rbar,
+        },
+        case,
+        rot,
+    })
+}
+
+/// What [`solve_scaled`] finds, in scaled units.
+struct Scaled<const N: usize> {
+    plane: Plane<N>,
+    t_final: f64,
+    e: Vector2<f64>,
+    p: Vector2<f64>,
+    rot: Complex<f64>,
+    case: Case,
 }
 
 /// The scaled planar data `(|w0|, (w0 . z0) / |w0|, z_perp)` over `rbar`,
@@ -347,16 +377,36 @@ fn precise_data<const N: usize>(
         })
 }
 
-/// [`solve`] on data already scaled to `rbar` and a time scale near 1.
+/// [`solve`] in the units of `scale`, where `rbar` and the time scale are
+/// near 1.
 fn solve_scaled<const N: usize>(
     w0: &SVector<f64, N>,
     z0: &SVector<f64, N>,
     rbar: f64,
-) -> Result<Solution<N>, SolveError> {
-    let red = reduce(w0, z0);
-    // Scaled planar data (rbar = 1).
-    let w = [red.w[0] / rbar, 0.0];
-    let z = [red.z[0] / rbar, red.z[1] / rbar];
+    scale: &Scale,
+) -> Result<Scaled<N>, SolveError> {
+    let rbar_s = scale.bound(rbar);
+    let inv_rbar = 1.0 / rbar_s;
+    // The data's components in scaled units.
+    let scaled = || (w0.map(|x| scale.position(x)), z0.map(|x| scale.velocity(x)));
+    // Scaled planar data (rbar = 1). Usual data is reduced as given and
+    // its planar coordinates scaled after: exact powers of two commute with
+    // every operation that neither overflows nor underflows, which the
+    // unscaled range guarantees, so this is the reduction of the scaled
+    // data without the scaling on the chain before it.
+    let usual = [w0.amax(), z0.amax(), rbar]
+        .iter()
+        .all(|&m| crate::plane::unscaled(m));
+    let (red, kw, kz) = if usual {
+        let red = reduce(w0, z0);
+        (red, scale.position(inv_rbar), scale.velocity(inv_rbar))
+    } else {
+        let (ws, zs) = scaled();
+        (reduce(&ws, &zs), inv_rbar, inv_rbar)
+    };
+    let rbar = rbar_s;
+    let w = [red.w[0] * kw, 0.0];
+    let z = [red.z[0] * kz, red.z[1] * kz];
     let one = Complex::new(1.0, 0.0);
     let (t_final, e, p, rot, case) = match red.span {
         Span::Point => (
@@ -369,7 +419,8 @@ fn solve_scaled<const N: usize>(
         Span::Line => {
             // From the data's components: the projection's rounding would
             // cancel in the radicand next to the switching curve.
-            let b = one_d::solve_colinear(w0.as_slice(), z0.as_slice(), rbar);
+            let (ws, zs) = scaled();
+            let b = one_d::solve_colinear(ws.as_slice(), zs.as_slice(), rbar);
             let e = Vector2::new(b.u_final, 0.0);
             let p = if b.s1 < b.t_final {
                 -e / b.s1
@@ -390,19 +441,28 @@ fn solve_scaled<const N: usize>(
             let zc = Complex::new(z[0], z[1]);
             let wc = Complex::new(w[0], 0.0);
             // Read T and the rotation from the better conditioned of the two
-            // moments: |z| = T |A| and |w| = T^2 |B|.
+            // moments: |z| = T |A| and |w| = T^2 |B|. Also `rot / T`, which
+            // maps `P` to the law's rate: from `A` it is `r / |z|^2`, so
+            // the data's own reciprocals (formed while the shape is solved)
+            // keep the divisions and square roots off the chain from `A`.
             let nrm = |c: Complex<f64>| c.norm_sqr().sqrt();
+            let nz2 = zc.norm_sqr();
+            let (nz, inv_nz2) = (nz2.sqrt(), 1.0 / nz2);
+            let inv_nz = 1.0 / nz;
             let read = |a: Complex<f64>, b: Complex<f64>| {
                 let (na2, nb2) = (a.norm_sqr(), b.norm_sqr());
                 if na2 >= nb2 {
                     let r = -zc * a.conj();
-                    ((zc.norm_sqr() / na2).sqrt(), r / nrm(r))
+                    let inv_na = 1.0 / na2.sqrt();
+                    (nz * inv_na, r * (inv_na * inv_nz), r * inv_nz2)
                 } else {
                     let r = wc * b.conj();
-                    ((nrm(wc) / nb2.sqrt()).sqrt(), r / nrm(r))
+                    let t = (nrm(wc) / nb2.sqrt()).sqrt();
+                    let rot = r / nrm(r);
+                    (t, rot, rot / t)
                 }
             };
-            let (mut t_final, mut rot) =
+            let (mut t_final, mut rot, mut rate) =
                 read(Complex::new(c.a[0], c.a[1]), Complex::new(c.b[0], c.b[1]));
             // Near the switching surface the shape residual cancels, and near
             // bang-bang the shape is steep in the unknowns, so their rounding
@@ -419,6 +479,7 @@ fn solve_scaled<const N: usize>(
                 if r <= tolerances::STATE_REFINED {
                     (c.p, c.a, c.b, c.converged) = (p, a, b, true);
                     (t_final, rot) = (nrm(v), v / nrm(v));
+                    rate = rot / t_final;
                 }
                 if v.re.is_finite() && v.im.is_finite() {
                     start = (v, p);
@@ -428,11 +489,13 @@ fn solve_scaled<const N: usize>(
                 // T's condition there exceeds what f64 residuals resolve:
                 // finish in double-double, on the reduced data formed from
                 // the components (`precise`).
-                if let Some(q) = precise_data(w0, z0, rbar, z[1])
+                let (ws, zs) = scaled();
+                if let Some(q) = precise_data(&ws, &zs, rbar, z[1])
                     .and_then(|data| precise::polish(data, start.0, start.1))
                 {
                     if q.t.is_finite() && q.t > 0.0 {
                         (t_final, rot, c.p, c.converged) = (q.t, q.v / nrm(q.v), q.p, true);
+                        rate = rot / t_final;
                     }
                 }
             }
@@ -445,7 +508,7 @@ fn solve_scaled<const N: usize>(
             }
             let pn = c.p;
             let e = Vector2::new(rot.re, rot.im);
-            let pc = rot * Complex::new(pn[0], pn[1]) / t_final;
+            let pc = rate * Complex::new(pn[0], pn[1]);
             (
                 t_final,
                 e,
@@ -459,25 +522,12 @@ fn solve_scaled<const N: usize>(
             )
         }
     };
-    if !(t_final.is_finite() && p.iter().all(|x| x.is_finite())) {
-        let magnitude = w[0].abs().max(z[0].hypot(z[1]));
-        return Err(InputError::OutOfRange {
-            field: "w0",
-            magnitude,
-        }
-        .into());
-    }
-    Ok(Solution {
-        w0: *w0,
-        z0: *z0,
+    Ok(Scaled {
         plane: red.plane,
-        law: TangentLaw {
-            e,
-            p,
-            t_final,
-            rbar,
-        },
-        case,
+        t_final,
+        e,
+        p,
         rot,
+        case,
     })
 }

@@ -145,11 +145,12 @@ pub(crate) fn eval_p(p: V2) -> (C64, [C64; 2], FullMoments) {
     let a = cx(m.a);
     let b = cx(m.b);
     let nb2 = b.norm_sqr();
-    let nb = nb2.sqrt();
-    let k = 1.0 / (nb * nb.sqrt()); // |B|^(-3/2)
+    // |B|^(-3/2) as |B|^(-2) |B|^(1/2): the division beside the two
+    // square roots, not after them.
+    let inv_nb2 = 1.0 / nb2;
+    let k = inv_nb2 * nb2.sqrt().sqrt();
     let j = -a * b.conj() * k;
-    // -1.5 / |B|^2 = -1.5 k^2 |B|
-    let c = -1.5 * (k * k) * nb;
+    let c = -1.5 * inv_nb2;
     let mut dj = [C64::new(0.0, 0.0); 2];
     for (col, djc) in dj.iter_mut().enumerate() {
         let da = C64::new(m.da[0][col], m.da[1][col]);
@@ -274,14 +275,17 @@ impl Converged {
 pub(crate) fn g_data(wx: f64, z: V2) -> C64 {
     let sw = wx.sqrt();
     let s2w = SQRT_2 * sw; // sqrt(2 wx)
+                           // wx is known before z: its reciprocal root is formed meanwhile.
+    let inv_sw = 1.0 / sw;
     let re = if z[0] < 0.0 {
-        // z1 + sqrt(2 wx) = (z1^2 - 2 wx) / (z1 - sqrt(2 wx))
-        let num = z[0].mul_add(z[0], -2.0 * wx);
+        // z1 + sqrt(2 wx) = (z1^2 - 2 wx) / (z1 - sqrt(2 wx)), the
+        // difference with one rounding where it cancels (Kahan's form).
+        let num = crate::plane::diff_of_products(z[0], z[0], 2.0, wx);
         num / (z[0] - s2w)
     } else {
         z[0] + s2w
     };
-    C64::new(re / sw, z[1] / sw)
+    C64::new(re * inv_sw, z[1] * inv_sw)
 }
 
 /// Solves the shape equations `J(P) = J_data` by damped Newton from `start`.
