@@ -94,16 +94,34 @@ const FIT_BYTES: &Aligned<[u8]> = &Aligned(*include_bytes!("start_fit.bin"));
 
 pub(crate) static FIT: &[[f64; 2]] = pairs_of(FIT_BYTES);
 
-/// `T_0(x) .. T_DEGREE(x)`.
+/// `T_0(x) .. T_DEGREE(x)`, from the products `T_{m+n} = 2 T_m T_n -
+/// T_{|m-n|}` with `m, n` about halves: the chain of dependent operations
+/// is 3 products deep instead of the three-term recurrence's 7 steps (the
+/// fit is on the solve's critical path, and the identities are as accurate
+/// as the recurrence on `[-1, 1]`).
 #[inline]
 fn chebyshev(x: f64) -> [f64; TERMS] {
-    let mut t = [0.0; TERMS];
-    t[0] = 1.0;
-    t[1] = x;
-    for k in 2..TERMS {
-        t[k] = 2.0 * x * t[k - 1] - t[k - 2];
-    }
-    t
+    const _: () = assert!(
+        TERMS == 9,
+        "the products below are written out for degree 8"
+    );
+    let x2 = 2.0 * x;
+    let t2 = x2 * x - 1.0;
+    let d2 = 2.0 * t2;
+    let t3 = x2 * t2 - x;
+    let t4 = d2 * t2 - 1.0;
+    let d3 = 2.0 * t3;
+    [
+        1.0,
+        x,
+        t2,
+        t3,
+        t4,
+        d2 * t3 - x,
+        d3 * t3 - 1.0,
+        d3 * t4 - x,
+        2.0 * t4 * t4 - 1.0,
+    ]
 }
 
 /// The fit's angular coordinate of `G` (with `Im G >= 0` by reflection):
@@ -246,7 +264,9 @@ fn value(cell: usize, v: [f64; 2], col: f64) -> [f64; 2] {
 #[inline]
 fn sum(coef: &[[f64; 2]; CELL_TERMS], x: f64, y: f64) -> [f64; 2] {
     let (tx, ty) = (chebyshev(x), chebyshev(y));
-    let mut v = [0.0; 2];
+    // Even and odd rows in two sums, halving the chain of additions after
+    // the last row (the pairs stay in one register each).
+    let mut v = [[0.0; 2]; 2];
     let mut k = 0;
     for (p, txp) in tx.iter().enumerate() {
         let mut row = [0.0; 2];
@@ -256,10 +276,11 @@ fn sum(coef: &[[f64; 2]; CELL_TERMS], x: f64, y: f64) -> [f64; 2] {
             row[1] += c[1] * tyq;
             k += 1;
         }
-        v[0] += row[0] * txp;
-        v[1] += row[1] * txp;
+        let acc = &mut v[p % 2];
+        acc[0] += row[0] * txp;
+        acc[1] += row[1] * txp;
     }
-    v
+    [v[0][0] + v[1][0], v[0][1] + v[1][1]]
 }
 
 /// The fitted start for `G` (reflected for `Im G < 0`: `P` conjugated,
