@@ -87,7 +87,11 @@ pub fn run(n: usize, seed: u64) -> BenchReport {
     let mut failures = 0;
     for (w, z) in cases.iter().take(n) {
         let t0 = Instant::now();
-        let r = black_box(solve(black_box(w), black_box(z), BENCH_RBAR));
+        let r = solve(black_box(w), black_box(z), BENCH_RBAR);
+        // Observed in place: `black_box(r)` by value would time a copy of the
+        // whole result that no caller makes (Ruckig's harness writes its
+        // trajectory in place too).
+        black_box(&r);
         per_call.push(t0.elapsed().as_nanos() as f64);
         match r {
             Ok(s) => sum_t += s.t_final(),
@@ -99,7 +103,7 @@ pub fn run(n: usize, seed: u64) -> BenchReport {
     for chunk in cases.chunks(1000).take(n.div_ceil(1000)) {
         let t0 = Instant::now();
         for (w, z) in chunk {
-            let _ = black_box(solve(black_box(w), black_box(z), BENCH_RBAR));
+            black_box(&solve(black_box(w), black_box(z), BENCH_RBAR));
         }
         batches.push(t0.elapsed().as_nanos() as f64 / chunk.len() as f64);
     }
