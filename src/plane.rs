@@ -184,10 +184,11 @@ fn reduce_scaled<const N: usize>(
     if nwh == 0.0 {
         return line(zh / nzh, 0.0, nzh * inv_sz);
     }
-    // Reciprocals of the norms, formed beside the perpendicular part (whose
-    // chain is the longer), so that what follows multiplies.
+    // b1 by division, so that data along an axis gives the axis exactly;
+    // the reciprocal of the norm, formed beside the perpendicular part
+    // (whose chain is the longer), scales |perp| below.
+    let b1 = wh / nwh;
     let inv_nwh = 1.0 / nwh;
-    let b1 = wh * inv_nwh;
     let nw = nwh * inv_sw;
     // perp = |w|^2 z - (w.z) w = sum_j w_j (z_i w_j - w_i z_j), on the scaled copies.
     let mut perp = SVector::<f64, N>::zeros();
@@ -202,7 +203,7 @@ fn reduce_scaled<const N: usize>(
     }
     // The perpendicular part may be far below sqrt(MIN_POSITIVE).
     let np = norm_of(&perp, perp.amax());
-    let z1 = wh.dot(zh) * (inv_nwh * inv_sz);
+    let z1 = b1.dot(zh) * inv_sz;
     // |perp| = |w_hat|^2 |z_hat_perp|: below COLINEAR_DATA of |z_hat| the
     // data is solved as colinear. The minimum time differs from the 1-D one
     // by the square of that angle (relative) off the 1-D switching curve,
@@ -215,7 +216,7 @@ fn reduce_scaled<const N: usize>(
     let z2 = np * (inv_nwh * inv_nwh * inv_sz);
     let mut tau = SMatrix::<f64, 2, N>::zeros();
     tau.set_row(0, &b1.transpose());
-    tau.set_row(1, &(perp * (1.0 / np)).transpose());
+    tau.set_row(1, &(perp / np).transpose());
     Reduction {
         plane: Plane { tau },
         w: [nw, 0.0],

@@ -150,7 +150,7 @@ impl Line {
 
     /// The closed forms over `[0, s]`, with the intermediate values that the
     /// derivatives reuse.
-    #[inline(always)]
+    #[inline]
     fn closed(&self, s: f64) -> Closed {
         let (a, x0, d) = (self.a, self.x0, self.d);
         let xe = x0 + a * s;
@@ -204,8 +204,7 @@ impl Line {
             }
             let d2 = ad * ad;
             if d2 > 1e-290 {
-                // (1 - X0) / d^2 is known before We: off the chain.
-                ((xe + we) * ((1.0 - x0) / d2)).ln()
+                ((xe + we) * (1.0 - x0) / d2).ln()
             } else {
                 ((xe + we) * (1.0 - x0)).ln() - 2.0 * ad.ln()
             }
@@ -258,7 +257,6 @@ impl Line {
     }
 
     /// `A`, `B` and their derivatives with respect to `P` over `[0, 1]`.
-    #[inline(always)]
     pub fn full(&self) -> FullMoments {
         if self.a < SMALL_P {
             return self.full_quadrature();

@@ -145,12 +145,11 @@ pub(crate) fn eval_p(p: V2) -> (C64, [C64; 2], FullMoments) {
     let a = cx(m.a);
     let b = cx(m.b);
     let nb2 = b.norm_sqr();
-    // |B|^(-3/2) as |B|^(-2) |B|^(1/2): the division beside the two
-    // square roots, not after them.
-    let inv_nb2 = 1.0 / nb2;
-    let k = inv_nb2 * nb2.sqrt().sqrt();
+    let nb = nb2.sqrt();
+    let k = 1.0 / (nb * nb.sqrt()); // |B|^(-3/2)
     let j = -a * b.conj() * k;
-    let c = -1.5 * inv_nb2;
+    // -1.5 / |B|^2 = -1.5 k^2 |B|
+    let c = -1.5 * (k * k) * nb;
     let mut dj = [C64::new(0.0, 0.0); 2];
     for (col, djc) in dj.iter_mut().enumerate() {
         let da = C64::new(m.da[0][col], m.da[1][col]);
