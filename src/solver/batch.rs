@@ -1,19 +1,14 @@
 //! Many problems at once, on every core of rayon's global pool.
 
-use super::{planar, prepare, Solution};
+use super::{solve, Solution};
 use crate::error::SolveError;
 use nalgebra::SVector;
 use rayon::prelude::*;
-use std::mem::MaybeUninit;
 
-/// Fewest problems per rayon task: a solve takes about a quarter of a
-/// microsecond, so a task of this many amortises rayon's per-task cost
-/// (about a microsecond) to a fraction of a percent.
+/// Fewest problems per rayon task: a solve takes about half a microsecond,
+/// so a task of this many amortises rayon's per-task cost (about a
+/// microsecond) to a fraction of a percent.
 pub const BATCH_TASK: usize = 1024;
-
-/// Problems taken through each stage of a solve together (see
-/// [`solve_staged`]).
-const STAGE: usize = 32;
 
 /// One problem of a batch: position relative to the goal, velocity, bound.
 pub type Problem<const N: usize> = (SVector<f64, N>, SVector<f64, N>, f64);
@@ -56,49 +51,9 @@ pub fn solve_batch_into<const N: usize>(
     problems: &[Problem<N>],
     out: &mut Vec<Result<Solution<N>, SolveError>>,
 ) {
-    out.clear();
-    out.reserve(problems.len());
-    out.spare_capacity_mut()[..problems.len()]
-        .par_chunks_mut(STAGE)
-        .zip(problems.par_chunks(STAGE))
-        .with_min_len(BATCH_TASK / STAGE)
-        .for_each(|(results, chunk)| solve_staged(chunk, results));
-    // SAFETY: the chunks of `STAGE` cover the first `problems.len()` slots
-    // of the spare capacity, and `solve_staged` writes every slot of its
-    // chunk. (A panic would leave before this line: the written results
-    // would leak, none would be read uninitialised.)
-    unsafe { out.set_len(problems.len()) };
-}
-
-/// Solves up to [`STAGE`] problems into `out`, each stage of [`super::solve`]
-/// over all of them before the next: a solve is one chain of dependent
-/// operations too long for the processor to overlap with the next solve's,
-/// while a stage over independent problems overlaps. Every result is what
-/// `solve` returns for its problem (the same functions in the same order).
-fn solve_staged<const N: usize>(
-    problems: &[Problem<N>],
-    out: &mut [MaybeUninit<Result<Solution<N>, SolveError>>],
-) {
-    let prepared: [_; STAGE] =
-        std::array::from_fn(|k| problems.get(k).map(|(w0, z0, rbar)| prepare(w0, z0, *rbar)));
-    let g = |k: usize| match &prepared[k] {
-        Some(Ok(p)) => p.g,
-        _ => None,
-    };
-    let slopes: [_; STAGE] = std::array::from_fn(|k| g(k).and_then(planar::fitted_slope));
-    let shapes: [_; STAGE] = std::array::from_fn(|k| {
-        g(k).map(|g| {
-            slopes[k]
-                .and_then(|p| planar::newton_from_p(g, p))
-                .unwrap_or_else(|| planar::solve_shape(g))
-        })
-    });
-    // `prepared` holds `Some` for exactly the chunk's problems, in order.
-    for ((slot, p), shape) in out
-        .iter_mut()
-        .zip(prepared.into_iter().flatten())
-        .zip(shapes)
-    {
-        slot.write(p.and_then(|p| p.finish(shape)));
-    }
+    problems
+        .par_iter()
+        .with_min_len(BATCH_TASK)
+        .map(|(w0, z0, rbar)| solve(w0, z0, *rbar))
+        .collect_into_vec(out);
 }

@@ -20,13 +20,12 @@ mod start_fit;
 pub(crate) mod table;
 
 use crate::error::{InputError, SolveError};
-use crate::plane::{reduce, Plane, Reduction, Span};
+use crate::plane::{reduce, Plane, Span};
 use crate::scale::Scale;
 use crate::tolerances;
 pub use batch::{solve_batch, solve_batch_into, Problem, BATCH_TASK};
 use integrals::Line;
 use nalgebra::{Complex, SVector, Vector2};
-use planar::Converged;
 
 /// The bilinear tangent law in plane coordinates:
 /// `r(t) = rbar (e + p (T - t)) / |e + p (T - t)|`.
@@ -298,76 +297,60 @@ pub fn solve<const N: usize>(
     z0: &SVector<f64, N>,
     rbar: f64,
 ) -> Result<Solution<N>, SolveError> {
-    let prepared = prepare(w0, z0, rbar)?;
-    let shape = prepared.g.map(planar::solve_shape);
-    prepared.finish(shape)
-}
-
-/// A problem checked, scaled and reduced to the plane: a solve's first
-/// stage, before the shape equations ([`planar::solve_shape`] on `g`) and
-/// [`Prepared::finish`]. [`solve_batch`] runs the stages over a slice of
-/// problems at a time, so that independent problems' chains overlap.
-pub(crate) struct Prepared<'a, const N: usize> {
-    w0: &'a SVector<f64, N>,
-    z0: &'a SVector<f64, N>,
-    rbar: f64,
-    /// Units where `rbar` and the time scale are near 1 (exact powers of
-    /// two), so that the whole f64 range solves alike.
-    scale: Scale,
-    red: Reduction<N>,
-    /// The planar data in those units, with `rbar = 1`.
-    w: [f64; 2],
-    z: [f64; 2],
-    /// `G_data` for planar data (`None` at rest and on a line).
-    pub(crate) g: Option<Complex<f64>>,
-}
-
-/// The first stage of [`solve`].
-pub(crate) fn prepare<'a, const N: usize>(
-    w0: &'a SVector<f64, N>,
-    z0: &'a SVector<f64, N>,
-    rbar: f64,
-) -> Result<Prepared<'a, N>, SolveError> {
     check(w0, z0, rbar)?;
+    // Solved in units where rbar and the time scale are near 1 (exact
+    // powers of two), so the whole f64 range solves alike.
     let scale = Scale::of(w0.amax(), z0.amax(), rbar);
-    let inv_rbar = 1.0 / scale.bound(rbar);
-    // Usual data is reduced as given and its planar coordinates scaled
-    // after: exact powers of two commute with every operation that neither
-    // overflows nor underflows, which the unscaled range guarantees, so
-    // this is the reduction of the scaled data without the scaling on the
-    // chain before it.
-    let usual = [w0.amax(), z0.amax(), rbar]
-        .iter()
-        .all(|&m| crate::plane::unscaled(m));
-    let (red, kw, kz) = if usual {
-        let red = reduce(w0, z0);
-        (red, scale.position(inv_rbar), scale.velocity(inv_rbar))
-    } else {
-        let (ws, zs) = scaled_data(w0, z0, &scale);
-        (reduce(&ws, &zs), inv_rbar, inv_rbar)
-    };
-    let w = [red.w[0] * kw, 0.0];
-    let z = [red.z[0] * kz, red.z[1] * kz];
-    let g = (red.span == Span::Plane).then(|| planar::g_data(w[0], z));
-    Ok(Prepared {
-        w0,
-        z0,
-        rbar,
-        scale,
-        red,
-        w,
-        z,
-        g,
+    let Scaled {
+        plane,
+        t_final,
+        e,
+        p,
+        rot,
+        mut case,
+    } = solve_scaled(w0, z0, rbar, &scale)?;
+    let t = scale.time_back(t_final);
+    let p = p.map(|x| scale.rate_back(x));
+    if let Case::BangBang(b) = &mut case {
+        b.t_final = scale.time_back(b.t_final);
+        b.s1 = scale.time_back(b.s1);
+    }
+    let normal = t == 0.0 || (t.is_finite() && t >= f64::MIN_POSITIVE);
+    if !(normal && p.iter().all(|x| x.is_finite())) {
+        // T (or the law's rate) overflows or falls below the normal range,
+        // or the scaled solve left a non-finite value.
+        let magnitude = w0.amax().max(z0.amax());
+        return Err(InputError::OutOfRange {
+            field: if w0.amax() >= z0.amax() { "w0" } else { "z0" },
+            magnitude,
+        }
+        .into());
+    }
+    // Built once, here: a copy of the whole solution between the scaled
+    // solve and this one cost more than the rescaling itself.
+    Ok(Solution {
+        w0: *w0,
+        z0: *z0,
+        plane,
+        law: TangentLaw {
+            e,
+            p,
+            t_final: t,
+            rbar,
+        },
+        case,
+        rot,
     })
 }
 
-/// The data's components in the units of `scale`.
-fn scaled_data<const N: usize>(
-    w0: &SVector<f64, N>,
-    z0: &SVector<f64, N>,
-    scale: &Scale,
-) -> (SVector<f64, N>, SVector<f64, N>) {
-    (w0.map(|x| scale.position(x)), z0.map(|x| scale.velocity(x)))
+/// What [`solve_scaled`] finds, in scaled units.
+struct Scaled<const N: usize> {
+    plane: Plane<N>,
+    t_final: f64,
+    e: Vector2<f64>,
+    p: Vector2<f64>,
+    rot: Complex<f64>,
+    case: Case,
 }
 
 /// The scaled planar data `(|w0|, (w0 . z0) / |w0|, z_perp)` over `rbar`,
@@ -394,172 +377,157 @@ fn precise_data<const N: usize>(
         })
 }
 
-impl<const N: usize> Prepared<'_, N> {
-    /// The last stage of [`solve`], given what the shape solve returned for
-    /// `g` (`None` where `g` is; computed here if missing).
-    pub(crate) fn finish(&self, shape: Option<Converged>) -> Result<Solution<N>, SolveError> {
-        let (t_final, e, p, rot, mut case) = self.scaled_solution(shape)?;
-        let scale = &self.scale;
-        let (w0, z0) = (self.w0, self.z0);
-        let t = scale.time_back(t_final);
-        let p = p.map(|x| scale.rate_back(x));
-        if let Case::BangBang(b) = &mut case {
-            b.t_final = scale.time_back(b.t_final);
-            b.s1 = scale.time_back(b.s1);
-        }
-        let normal = t == 0.0 || (t.is_finite() && t >= f64::MIN_POSITIVE);
-        if !(normal && p.iter().all(|x| x.is_finite())) {
-            // T (or the law's rate) overflows or falls below the normal
-            // range, or the scaled solve left a non-finite value.
-            let magnitude = w0.amax().max(z0.amax());
-            return Err(InputError::OutOfRange {
-                field: if w0.amax() >= z0.amax() { "w0" } else { "z0" },
-                magnitude,
-            }
-            .into());
-        }
-        Ok(Solution {
-            w0: *w0,
-            z0: *z0,
-            plane: self.red.plane,
-            law: TangentLaw {
+/// [`solve`] in the units of `scale`, where `rbar` and the time scale are
+/// near 1.
+fn solve_scaled<const N: usize>(
+    w0: &SVector<f64, N>,
+    z0: &SVector<f64, N>,
+    rbar: f64,
+    scale: &Scale,
+) -> Result<Scaled<N>, SolveError> {
+    let rbar_s = scale.bound(rbar);
+    let inv_rbar = 1.0 / rbar_s;
+    // The data's components in scaled units.
+    let scaled = || (w0.map(|x| scale.position(x)), z0.map(|x| scale.velocity(x)));
+    // Scaled planar data (rbar = 1). Usual data is reduced as given and
+    // its planar coordinates scaled after: exact powers of two commute with
+    // every operation that neither overflows nor underflows, which the
+    // unscaled range guarantees, so this is the reduction of the scaled
+    // data without the scaling on the chain before it.
+    let usual = [w0.amax(), z0.amax(), rbar]
+        .iter()
+        .all(|&m| crate::plane::unscaled(m));
+    let (red, kw, kz) = if usual {
+        let red = reduce(w0, z0);
+        (red, scale.position(inv_rbar), scale.velocity(inv_rbar))
+    } else {
+        let (ws, zs) = scaled();
+        (reduce(&ws, &zs), inv_rbar, inv_rbar)
+    };
+    let rbar = rbar_s;
+    let w = [red.w[0] * kw, 0.0];
+    let z = [red.z[0] * kz, red.z[1] * kz];
+    let one = Complex::new(1.0, 0.0);
+    let (t_final, e, p, rot, case) = match red.span {
+        Span::Point => (
+            0.0,
+            Vector2::new(1.0, 0.0),
+            Vector2::zeros(),
+            one,
+            Case::Rest,
+        ),
+        Span::Line => {
+            // From the data's components: the projection's rounding would
+            // cancel in the radicand next to the switching curve.
+            let (ws, zs) = scaled();
+            let b = one_d::solve_colinear(ws.as_slice(), zs.as_slice(), rbar);
+            let e = Vector2::new(b.u_final, 0.0);
+            let p = if b.s1 < b.t_final {
+                -e / b.s1
+            } else {
+                Vector2::zeros()
+            };
+            (
+                b.t_final,
                 e,
                 p,
-                t_final: t,
-                rbar: self.rbar,
-            },
-            case,
-            rot,
-        })
-    }
-
-    /// The solution in scaled units: `T`, `e`, `p`, the rotation, the case.
-    #[allow(clippy::type_complexity)]
-    #[inline]
-    fn scaled_solution(
-        &self,
-        shape: Option<Converged>,
-    ) -> Result<(f64, Vector2<f64>, Vector2<f64>, Complex<f64>, Case), SolveError> {
-        let (w0, z0, scale) = (self.w0, self.z0, &self.scale);
-        let rbar = scale.bound(self.rbar);
-        let (red, w, z) = (&self.red, self.w, self.z);
-        let scaled = || scaled_data(w0, z0, scale);
-        let one = Complex::new(1.0, 0.0);
-        let (t_final, e, p, rot, case) = match red.span {
-            Span::Point => (
-                0.0,
-                Vector2::new(1.0, 0.0),
-                Vector2::zeros(),
-                one,
-                Case::Rest,
-            ),
-            Span::Line => {
-                // From the data's components: the projection's rounding would
-                // cancel in the radicand next to the switching curve.
-                let (ws, zs) = scaled();
-                let b = one_d::solve_colinear(ws.as_slice(), zs.as_slice(), rbar);
-                let e = Vector2::new(b.u_final, 0.0);
-                let p = if b.s1 < b.t_final {
-                    -e / b.s1
+                Complex::new(b.u_final, 0.0),
+                Case::BangBang(b),
+            )
+        }
+        Span::Plane => {
+            let g = planar::g_data(w[0], z);
+            let mut c = planar::solve_shape(g);
+            let zc = Complex::new(z[0], z[1]);
+            let wc = Complex::new(w[0], 0.0);
+            // Read T and the rotation from the better conditioned of the two
+            // moments: |z| = T |A| and |w| = T^2 |B|. Also `rot / T`, which
+            // maps `P` to the law's rate: from `A` it is `r / |z|^2`, so
+            // the data's own reciprocals (formed while the shape is solved)
+            // keep the divisions and square roots off the chain from `A`.
+            let nrm = |c: Complex<f64>| c.norm_sqr().sqrt();
+            let nz2 = zc.norm_sqr();
+            let (nz, inv_nz2) = (nz2.sqrt(), 1.0 / nz2);
+            let inv_nz = 1.0 / nz;
+            let read = |a: Complex<f64>, b: Complex<f64>| {
+                let (na2, nb2) = (a.norm_sqr(), b.norm_sqr());
+                if na2 >= nb2 {
+                    let r = -zc * a.conj();
+                    let inv_na = 1.0 / na2.sqrt();
+                    (nz * inv_na, r * (inv_na * inv_nz), r * inv_nz2)
                 } else {
-                    Vector2::zeros()
-                };
-                (
-                    b.t_final,
-                    e,
-                    p,
-                    Complex::new(b.u_final, 0.0),
-                    Case::BangBang(b),
-                )
+                    let r = wc * b.conj();
+                    let t = (nrm(wc) / nb2.sqrt()).sqrt();
+                    let rot = r / nrm(r);
+                    (t, rot, rot / t)
+                }
+            };
+            let (mut t_final, mut rot, mut rate) =
+                read(Complex::new(c.a[0], c.a[1]), Complex::new(c.b[0], c.b[1]));
+            // Near the switching surface the shape residual cancels, and near
+            // bang-bang the shape is steep in the unknowns, so their rounding
+            // leaves T off by up to 160 eps; anywhere the shape equations
+            // failed, the state equations get a try too.
+            let near_surface = g.norm_sqr()
+                < tolerances::STATE_REFINEMENT_BELOW * tolerances::STATE_REFINEMENT_BELOW;
+            let mut start = (rot * t_final, c.p);
+            if (near_surface || !c.converged || planar::near_bang_bang(c.p)) && t_final.is_finite()
+            {
+                // More iterations when the shape equations did not converge.
+                let iterations = if c.converged { 4 } else { 40 };
+                let (v, p, a, b, r) = planar::refine_on_state(w, z, start.0, c.p, iterations);
+                if r <= tolerances::STATE_REFINED {
+                    (c.p, c.a, c.b, c.converged) = (p, a, b, true);
+                    (t_final, rot) = (nrm(v), v / nrm(v));
+                    rate = rot / t_final;
+                }
+                if v.re.is_finite() && v.im.is_finite() {
+                    start = (v, p);
+                }
             }
-            Span::Plane => {
-                let g = self.g.unwrap_or_else(|| planar::g_data(w[0], z));
-                let mut c = shape.unwrap_or_else(|| planar::solve_shape(g));
-                let zc = Complex::new(z[0], z[1]);
-                let wc = Complex::new(w[0], 0.0);
-                // Read T and the rotation from the better conditioned of the two
-                // moments: |z| = T |A| and |w| = T^2 |B|. Also `rot / T`, which
-                // maps `P` to the law's rate: from `A` it is `r / |z|^2`, so
-                // the data's own reciprocals (formed while the shape is solved)
-                // keep the divisions and square roots off the chain from `A`.
-                let nrm = |c: Complex<f64>| c.norm_sqr().sqrt();
-                let nz2 = zc.norm_sqr();
-                let (nz, inv_nz2) = (nz2.sqrt(), 1.0 / nz2);
-                let inv_nz = 1.0 / nz;
-                let read = |a: Complex<f64>, b: Complex<f64>| {
-                    let (na2, nb2) = (a.norm_sqr(), b.norm_sqr());
-                    if na2 >= nb2 {
-                        let r = -zc * a.conj();
-                        let inv_na = 1.0 / na2.sqrt();
-                        (nz * inv_na, r * (inv_na * inv_nz), r * inv_nz2)
-                    } else {
-                        let r = wc * b.conj();
-                        let t = (nrm(wc) / nb2.sqrt()).sqrt();
-                        let rot = r / nrm(r);
-                        (t, rot, rot / t)
-                    }
-                };
-                let (mut t_final, mut rot, mut rate) =
-                    read(Complex::new(c.a[0], c.a[1]), Complex::new(c.b[0], c.b[1]));
-                // Near the switching surface the shape residual cancels, and near
-                // bang-bang the shape is steep in the unknowns, so their rounding
-                // leaves T off by up to 160 eps; anywhere the shape equations
-                // failed, the state equations get a try too.
-                let near_surface = g.norm_sqr()
-                    < tolerances::STATE_REFINEMENT_BELOW * tolerances::STATE_REFINEMENT_BELOW;
-                let mut start = (rot * t_final, c.p);
-                if (near_surface || !c.converged || planar::near_bang_bang(c.p))
-                    && t_final.is_finite()
+            if near_surface && start.0.norm_sqr().is_finite() {
+                // T's condition there exceeds what f64 residuals resolve:
+                // finish in double-double, on the reduced data formed from
+                // the components (`precise`).
+                let (ws, zs) = scaled();
+                if let Some(q) = precise_data(&ws, &zs, rbar, z[1])
+                    .and_then(|data| precise::polish(data, start.0, start.1))
                 {
-                    // More iterations when the shape equations did not converge.
-                    let iterations = if c.converged { 4 } else { 40 };
-                    let (v, p, a, b, r) = planar::refine_on_state(w, z, start.0, c.p, iterations);
-                    if r <= tolerances::STATE_REFINED {
-                        (c.p, c.a, c.b, c.converged) = (p, a, b, true);
-                        (t_final, rot) = (nrm(v), v / nrm(v));
+                    if q.t.is_finite() && q.t > 0.0 {
+                        (t_final, rot, c.p, c.converged) = (q.t, q.v / nrm(q.v), q.p, true);
                         rate = rot / t_final;
                     }
-                    if v.re.is_finite() && v.im.is_finite() {
-                        start = (v, p);
-                    }
                 }
-                if near_surface && start.0.norm_sqr().is_finite() {
-                    // T's condition there exceeds what f64 residuals resolve:
-                    // finish in double-double, on the reduced data formed from
-                    // the components (`precise`).
-                    let (ws, zs) = scaled();
-                    if let Some(q) = precise_data(&ws, &zs, rbar, z[1])
-                        .and_then(|data| precise::polish(data, start.0, start.1))
-                    {
-                        if q.t.is_finite() && q.t > 0.0 {
-                            (t_final, rot, c.p, c.converged) = (q.t, q.v / nrm(q.v), q.p, true);
-                            rate = rot / t_final;
-                        }
-                    }
-                }
-                if !c.converged {
-                    return Err(SolveError::NotConverged {
-                        w,
-                        z,
-                        residual: c.residual,
-                    });
-                }
-                let pn = c.p;
-                let e = Vector2::new(rot.re, rot.im);
-                let pc = rate * Complex::new(pn[0], pn[1]);
-                (
-                    t_final,
-                    e,
-                    Vector2::new(pc.re, pc.im),
-                    rot,
-                    Case::Planar {
-                        p_normalized: pn,
-                        iterations: c.iterations,
-                        residual: c.residual,
-                    },
-                )
             }
-        };
-        Ok((t_final, e, p, rot, case))
-    }
+            if !c.converged {
+                return Err(SolveError::NotConverged {
+                    w,
+                    z,
+                    residual: c.residual,
+                });
+            }
+            let pn = c.p;
+            let e = Vector2::new(rot.re, rot.im);
+            let pc = rate * Complex::new(pn[0], pn[1]);
+            (
+                t_final,
+                e,
+                Vector2::new(pc.re, pc.im),
+                rot,
+                Case::Planar {
+                    p_normalized: pn,
+                    iterations: c.iterations,
+                    residual: c.residual,
+                },
+            )
+        }
+    };
+    Ok(Scaled {
+        plane: red.plane,
+        t_final,
+        e,
+        p,
+        rot,
+        case,
+    })
 }

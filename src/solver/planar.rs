@@ -467,36 +467,19 @@ pub(crate) fn solve_shape_from_table(g_d: C64) -> Converged {
     solve_shape_with(g_d, false)
 }
 
-/// The fitted `P` for `G_data`, where the usual solve starts from it: away
-/// from the pole and the switching surface (whose charts take over there),
-/// in a cell that fits `P`. [`solve_shape`] then takes one Newton step from
-/// it ([`newton_from_p`]), and only if that fails goes on to the other
-/// starts.
-#[inline]
-pub(crate) fn fitted_slope(g_d: C64) -> Option<V2> {
-    if table::pole_start(g_d).is_some() || table::edge_start(g_d).is_some() {
-        return None;
-    }
-    match super::start_fit::start(g_d) {
-        Some(Fitted::Slope(p)) => Some(p),
-        _ => None,
-    }
-}
-
 fn solve_shape_with(g_d: C64, fitted: bool) -> Converged {
-    if let Some(c) = fitted
-        .then(|| fitted_slope(g_d))
-        .flatten()
-        .and_then(|p| newton_from_p(g_d, p))
-    {
-        return c;
-    }
     let edge = table::edge_start(g_d);
     let mut start = match table::pole_start(g_d) {
         Some(pole) => pole,
         None => match fitted.then(|| super::start_fit::start(g_d)).flatten() {
-            // (Where edge is None, newton_from_p from p was tried above.)
-            Some(Fitted::Slope(p)) => Shape::of_p(p),
+            Some(Fitted::Slope(p)) => {
+                if edge.is_none() {
+                    if let Some(c) = newton_from_p(g_d, p) {
+                        return c;
+                    }
+                }
+                Shape::of_p(p)
+            }
             Some(Fitted::Shape(shape)) => shape,
             None => table::start(g_d),
         },
