@@ -275,15 +275,44 @@ fn regression_refinement_uses_the_near_null_direction() {
 }
 
 /// `solve_batch` returns, in input order, exactly what `solve` returns for
-/// each problem, bad problems included (as their own errors).
+/// each problem, bad problems included (as their own errors), through every
+/// path of the solver, for a length that is no multiple of a task.
 #[test]
 fn solve_batch_is_solve_in_parallel() {
-    let mut problems: Vec<_> = tangent::bench::cases(20_000, 5)
+    let mut problems: Vec<_> = tangent::bench::cases(20_003, 5)
         .into_iter()
         .map(|(w, z)| (w, z, 2.0))
         .collect();
     problems[17].2 = -1.0;
     problems[4000].0.x = f64::NAN;
+    // At rest, colinear, next to the switching surface (zp = 1e-7), at the
+    // ends of the f64 range, near bang-bang.
+    problems[5] = (Vector3::zeros(), Vector3::zeros(), 2.0);
+    problems[6] = (
+        Vector3::new(1.0, 2.0, 3.0),
+        Vector3::new(-2.0, -4.0, -6.0),
+        1.0,
+    );
+    problems[7] = (
+        Vector3::new(0.4608, 0.0, 0.0),
+        Vector3::new(-0.96, 1e-7, 0.0),
+        1.0,
+    );
+    problems[8] = (
+        Vector3::new(1e-300, 0.0, 0.0),
+        Vector3::new(0.0, 1e-300, 0.0),
+        1e300,
+    );
+    problems[9] = (
+        Vector3::new(1e300, 0.0, 0.0),
+        Vector3::new(0.0, 1e150, 0.0),
+        1e-10,
+    );
+    problems[10] = (
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(-1.0, 1e-9, 0.0),
+        1.0,
+    );
     let batch = tangent::solve_batch(&problems);
     assert_eq!(batch.len(), problems.len());
     // Into a reused vector with stale contents: the same results, nothing left over.

@@ -91,6 +91,18 @@ fn bench_solve(c: &mut Criterion) {
             black_box(out.len())
         })
     });
+    // On one thread: rayon's own cost against `sequential_into`.
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool");
+    group.bench_function("solve_batch_into_one_thread", |b| {
+        let mut out = Vec::new();
+        b.iter(|| {
+            one.install(|| tangent::solve_batch_into(black_box(&many), &mut out));
+            black_box(out.len())
+        })
+    });
     group.finish();
     let s = tangent::solve(
         &Vector3::new(1.0, 0.5, -0.2),
