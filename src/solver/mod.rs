@@ -300,7 +300,8 @@ pub fn solve<const N: usize>(
     check(w0, z0, rbar)?;
     // Solved in units where rbar and the time scale are near 1 (exact
     // powers of two), so the whole f64 range solves alike.
-    let scale = Scale::of(w0.amax(), z0.amax(), rbar);
+    let (mw, mz) = (w0.amax(), z0.amax());
+    let scale = Scale::of(mw, mz, rbar);
     let Scaled {
         plane,
         t_final,
@@ -308,7 +309,7 @@ pub fn solve<const N: usize>(
         p,
         rot,
         mut case,
-    } = solve_scaled(w0, z0, rbar, &scale)?;
+    } = solve_scaled(w0, z0, rbar, &scale, [mw, mz])?;
     let t = scale.time_back(t_final);
     let p = p.map(|x| scale.rate_back(x));
     if let Case::BangBang(b) = &mut case {
@@ -319,10 +320,9 @@ pub fn solve<const N: usize>(
     if !(normal && p.iter().all(|x| x.is_finite())) {
         // T (or the law's rate) overflows or falls below the normal range,
         // or the scaled solve left a non-finite value.
-        let magnitude = w0.amax().max(z0.amax());
         return Err(InputError::OutOfRange {
-            field: if w0.amax() >= z0.amax() { "w0" } else { "z0" },
-            magnitude,
+            field: if mw >= mz { "w0" } else { "z0" },
+            magnitude: mw.max(mz),
         }
         .into());
     }
@@ -378,12 +378,14 @@ fn precise_data<const N: usize>(
 }
 
 /// [`solve`] in the units of `scale`, where `rbar` and the time scale are
-/// near 1.
+/// near 1, given the data's largest components `[|w0|_max, |z0|_max]`
+/// (which `scale` was formed from).
 fn solve_scaled<const N: usize>(
     w0: &SVector<f64, N>,
     z0: &SVector<f64, N>,
     rbar: f64,
     scale: &Scale,
+    [mw, mz]: [f64; 2],
 ) -> Result<Scaled<N>, SolveError> {
     let rbar_s = scale.bound(rbar);
     let inv_rbar = 1.0 / rbar_s;
@@ -394,9 +396,7 @@ fn solve_scaled<const N: usize>(
     // every operation that neither overflows nor underflows, which the
     // unscaled range guarantees, so this is the reduction of the scaled
     // data without the scaling on the chain before it.
-    let usual = [w0.amax(), z0.amax(), rbar]
-        .iter()
-        .all(|&m| crate::plane::unscaled(m));
+    let usual = [mw, mz, rbar].iter().all(|&m| crate::plane::unscaled(m));
     let (red, kw, kz) = if usual {
         let red = reduce(w0, z0);
         (red, scale.position(inv_rbar), scale.velocity(inv_rbar))

@@ -272,9 +272,10 @@ impl Converged {
 /// `z = (z1, z2)`, computed without cancellation near the switching surface.
 #[inline]
 pub(crate) fn g_data(wx: f64, z: V2) -> C64 {
+    // sw = sqrt(wx), s2w = sqrt(2 wx). wx is known before z: the
+    // reciprocal root is formed meanwhile.
     let sw = wx.sqrt();
-    let s2w = SQRT_2 * sw; // sqrt(2 wx)
-                           // wx is known before z: its reciprocal root is formed meanwhile.
+    let s2w = SQRT_2 * sw;
     let inv_sw = 1.0 / sw;
     let re = if z[0] < 0.0 {
         // z1 + sqrt(2 wx) = (z1^2 - 2 wx) / (z1 - sqrt(2 wx)), the
