@@ -2,7 +2,7 @@
 //! as read from files: n = 1, 2 or 3.
 
 use crate::error::{InputError, SolveError};
-use crate::solver::{solve, Case, Solution};
+use crate::solver::{solve, solve_batch, Case, Problem, Solution};
 use nalgebra::SVector;
 
 /// A solution of dimension 1, 2 or 3.
@@ -114,4 +114,54 @@ pub fn solve_slice(w0: &[f64], z0: &[f64], rbar: f64) -> Result<AnySolution, Sol
         3 => AnySolution::D3(solve(&fixed::<3>(w0), &fixed::<3>(z0), rbar)?),
         n => return Err(InputError::UnsupportedDimension(n).into()),
     })
+}
+
+/// One problem given as slices, as read from a file: `(w0, z0, rbar)`.
+pub type SliceProblem<'a> = (&'a [f64], &'a [f64], f64);
+
+/// Solves every problem and returns the results in input order, each
+/// exactly what [`solve_slice`] returns for it. The problems of each
+/// dimension go through [`solve_batch`] together (every core of rayon's
+/// current pool); a problem whose dimensions are bad is its own `Err`.
+///
+/// ```
+/// let (w, z) = (vec![vec![1.0, 0.0, 0.0], vec![15.0, 10.0], vec![1.0]], vec![vec![0.0, 1.0, 0.0], vec![-1.0, 4.0], vec![1.0, 2.0]]);
+/// let problems: Vec<_> = w.iter().zip(&z).map(|(w, z)| (&w[..], &z[..], 1.0)).collect();
+/// let solved = tangent::dynamic::solve_slice_batch(&problems);
+/// assert_eq!(solved[0], tangent::solve_slice(&w[0], &z[0], 1.0));
+/// assert!((solved[1].as_ref().unwrap().t_final() - 12.6413).abs() < 1e-4);
+/// assert!(solved[2].is_err()); // lengths 1 and 2
+/// ```
+pub fn solve_slice_batch(problems: &[SliceProblem<'_>]) -> Vec<Result<AnySolution, SolveError>> {
+    let mut out: Vec<Option<Result<AnySolution, SolveError>>> = std::iter::repeat_with(|| None)
+        .take(problems.len())
+        .collect();
+    batch_of::<1>(problems, &mut out, AnySolution::D1);
+    batch_of::<2>(problems, &mut out, AnySolution::D2);
+    batch_of::<3>(problems, &mut out, AnySolution::D3);
+    // What is left has bad dimensions: `solve_slice` says which.
+    out.into_iter()
+        .zip(problems)
+        .map(|(r, &(w0, z0, rbar))| r.unwrap_or_else(|| solve_slice(w0, z0, rbar)))
+        .collect()
+}
+
+/// The problems of dimension `N`, solved as one batch into their places.
+fn batch_of<const N: usize>(
+    problems: &[SliceProblem<'_>],
+    out: &mut [Option<Result<AnySolution, SolveError>>],
+    wrap: fn(Solution<N>) -> AnySolution,
+) {
+    let (at, batch): (Vec<usize>, Vec<Problem<N>>) = problems
+        .iter()
+        .enumerate()
+        .filter(|(_, (w0, z0, _))| w0.len() == N && z0.len() == N)
+        .map(|(k, &(w0, z0, rbar))| (k, (fixed::<N>(w0), fixed::<N>(z0), rbar)))
+        .unzip();
+    if batch.is_empty() {
+        return;
+    }
+    for (k, r) in at.into_iter().zip(solve_batch(&batch)) {
+        out[k] = Some(r.map(wrap));
+    }
 }

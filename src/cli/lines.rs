@@ -111,22 +111,26 @@ fn stdin_is_regular_file() -> bool {
 const WORKER_STACK: usize = 512 << 10;
 
 /// A pool of up to `threads` workers, and never more than the cores (the
-/// work is CPU-bound: more threads only cost memory); fewer when the system
-/// refuses threads, `None` (the calling thread) when it refuses even one.
+/// work is CPU-bound: more threads only cost memory), the calling thread
+/// being one of them: a chunk of one line (a co-process's) is then answered
+/// on it without waking another. Fewer workers when the system refuses
+/// threads; the calling thread alone when it refuses every one; `None` only
+/// if even that pool cannot be made.
 fn pool(threads: usize) -> Option<rayon::ThreadPool> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut n = threads.min(cores);
-    while n >= 2 {
+    let mut n = threads.clamp(1, cores);
+    loop {
         let built = rayon::ThreadPoolBuilder::new()
             .num_threads(n)
+            .use_current_thread()
             .stack_size(WORKER_STACK)
             .build();
-        if let Ok(p) = built {
-            return Some(p);
+        match built {
+            Ok(p) => return Some(p),
+            Err(_) if n > 1 => n /= 2,
+            Err(_) => return None,
         }
-        n /= 2;
     }
-    None
 }
 
 /// The worker count from `--threads` (default: every core).
@@ -148,6 +152,24 @@ pub fn run_lines<F>(file: Option<&Path>, threads: usize, answer: F) -> Result<u8
 where
     F: Fn(usize, &str) -> (String, bool) + Sync,
 {
+    run_chunks(file, threads, |lines, answers| {
+        lines
+            .par_iter()
+            .map(|&(n, text)| answer(n, text))
+            .collect_into_vec(answers)
+    })
+}
+
+/// [`run_lines`] with the answers made a chunk at a time:
+/// `answer(lines, answers)` gets the chunk's lines to answer as
+/// `(line_number, text)`, in order, and fills `answers` (cleared) with one
+/// answer each, in the same order. It runs inside the worker pool, so
+/// rayon's parallel iterators in it use the pool's threads; this is how a
+/// command hands a whole chunk to a batch solver.
+pub fn run_chunks<F>(file: Option<&Path>, threads: usize, answer: F) -> Result<u8, CliError>
+where
+    F: Fn(&[(usize, &str)], &mut Vec<(String, bool)>) + Sync,
+{
     let name = file.map_or_else(|| "<stdin>".to_string(), |p| p.display().to_string());
     let source: Box<dyn Read> = match file {
         Some(p) => Box::new(std::fs::File::open(p).map_err(|source| CliError::Read {
@@ -158,7 +180,7 @@ where
     };
     let interactive = !is_regular_file(file);
     let mut reader = BufReader::with_capacity(READ_BUFFER, source);
-    let workers = if threads > 1 { pool(threads) } else { None };
+    let workers = pool(threads);
     let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
     let mut any_error = false;
     let mut buf = Vec::new();
@@ -215,18 +237,29 @@ where
                 break;
             }
         }
-        let respond = |item: &Item| match item {
-            Item::Text(n, text) => answer(*n, text),
-            Item::Bad(n, kind, message) => (error_line(None, *n, kind, message.clone()), true),
-        };
+        let texts: Vec<(usize, &str)> = chunk
+            .iter()
+            .filter_map(|item| match item {
+                Item::Text(n, text) => Some((*n, text.as_str())),
+                Item::Bad(..) => None,
+            })
+            .collect();
         answers.clear();
         match &workers {
-            Some(p) if chunk.len() > 1 => {
-                p.install(|| chunk.par_iter().map(respond).collect_into_vec(&mut answers))
-            }
-            _ => answers.extend(chunk.iter().map(respond)),
+            Some(p) => p.install(|| answer(&texts, &mut answers)),
+            None => answer(&texts, &mut answers),
         }
-        for (text, failed) in &answers {
+        let mut answered = answers.drain(..);
+        for item in &chunk {
+            let (text, failed) = match item {
+                // A chunk answer that came up short is a bug; its lines
+                // still get a record each.
+                Item::Text(n, _) => answered.next().unwrap_or_else(|| {
+                    let message = format!("line {n} got no answer");
+                    (error_line(None, *n, "internal", message), true)
+                }),
+                Item::Bad(n, kind, message) => (error_line(None, *n, kind, message.clone()), true),
+            };
             any_error |= failed;
             out.write_all(text.as_bytes())?;
             out.write_all(b"\n")?;

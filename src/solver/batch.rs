@@ -1,4 +1,5 @@
-//! Many problems at once, on every core of rayon's global pool.
+//! Many problems at once, on every thread of rayon's current pool (the
+//! global pool, unless called inside `rayon::ThreadPool::install`).
 
 use super::{solve, Solution};
 use crate::error::SolveError;
@@ -13,7 +14,7 @@ pub const BATCH_TASK: usize = 1024;
 /// One problem of a batch: position relative to the goal, velocity, bound.
 pub type Problem<const N: usize> = (SVector<f64, N>, SVector<f64, N>, f64);
 
-/// Solves every problem, in parallel on rayon's global pool, and returns
+/// Solves every problem, in parallel on rayon's current pool, and returns
 /// the results in input order, each exactly what [`solve`] returns for it
 /// (a bad problem is its own `Err`, the others are unaffected).
 ///
