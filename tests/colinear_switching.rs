@@ -122,23 +122,30 @@ fn at_the_goal_the_line_is_the_velocitys() {
 /// Data on the 1-D switching curve with a velocity across it (`w0 = (x, 0)`,
 /// `z0 = (-sqrt(2 rbar x), zp)`, and the same along other axes in 3-D):
 /// `zp` from 1e-12 to 1e-3 of `|z0|`, where `T` depends on the data's last
-/// bits through `Re(J + sqrt 2) ~ |J + sqrt 2|^2`. Every `T`
-/// that is a root of the state equations certified by the independent
-/// double-double reference (its Newton reaches a residual below 1e-26, from
-/// its own start or from the solver's) equals it to 4 eps: 229 of the 240
-/// (the f64 solver alone was off by up to 1e-8 here, and reported
-/// `NotConverged` for some). On the other 11 neither the solver's
-/// double-double finish nor the reference converges, and the solver keeps
-/// its f64 answer: 9 at 1.4e-12 to 2.3e-11 of `|z0|`, 2 at 3.7e-9 and
-/// 9.4e-9 (where `|P|` passes through infinity from one chart of the
-/// solutions to the other).
+/// bits through `Re(J + sqrt 2) ~ |J + sqrt 2|^2`. Each `T` is checked
+/// against a root of the state equations certified by an independent
+/// reference: the double-double one (residual below 1e-26, from its own
+/// start or from the solver's) on 229 of the 240, which the solver equals
+/// to 4 eps; on the other 11, where that one cannot converge, the
+/// 448-bit continuation of `common::mp` (residual below 1e-100), which
+/// agrees with the double-double one to 2 eps wherever both converge.
+/// On those 11 the solver is **not** forward accurate: it returns a
+/// near-root (state residual about 1e-15) whose `T` is off by 5.6e-10 to
+/// 2.0e-8 relative, below the 1-D minimum time of the data's projection on
+/// `w0` (a rigorous lower bound) in 9 of them; `verify().check()` rejects
+/// 6 (`TimeBounds`) and passes 5. They are
+/// 9 at 1.4e-12 to 2.3e-11 of `|z0|`, where the data's rounding along `w0`
+/// outweighs `zp^2` and the true `T` is the projection's 1-D time to 4e-13,
+/// and 2 at 3.7e-9 and 9.4e-9, where `|P|` passes through infinity. The
+/// test holds the solver to these measured figures, and fails if they grow.
 #[test]
 fn next_to_the_switching_curve_the_minimum_time_is_forward_accurate() {
     use common::{reference_time, reference_time_from};
     use nalgebra::Vector2;
     use tangent::{plane, Case};
     let mut g = SplitMix64::new(2036092);
-    let (mut worst, mut own, mut uncertified) = (0.0f64, 0, 0);
+    let (mut worst, mut own, mut agreed) = (0.0f64, 0, 0);
+    let (mut gap, mut gap_worst, mut below_bound, mut rejected) = (0, 0.0f64, 0, 0);
     let n = 240;
     for k in 0..n {
         let x = 10f64.powf(g.uniform(-1.0, 1.0));
@@ -172,13 +179,47 @@ fn next_to_the_switching_curve_the_minimum_time_is_forward_accurate() {
             );
             worst = worst.max(err);
             own += reached.is_some() as usize;
+            // The second reference against the first, on a sample.
+            if k % 24 == 0 {
+                let (tm, rm) = common::mp::time_continued(w[0], z[0], z[1])
+                    .unwrap_or_else(|| panic!("no 448-bit continuation for {what}"));
+                let tm = common::mp::to_f64(&tm);
+                assert!(rm < 1e-100, "448-bit residual {rm:.1e} for {what}");
+                assert!(
+                    ((tm - t_ref) / t_ref).abs() <= 2.0 * f64::EPSILON,
+                    "the references disagree: {tm} against {t_ref} for {what}"
+                );
+                agreed += 1;
+            }
         } else {
             assert!(
                 rel < 2.5e-11 || (3e-9..1e-8).contains(&rel),
-                "no certified root near T = {t} (residual {res:e}) for {what}"
+                "no double-double root near T = {t} (residual {res:e}) for {what}"
             );
-            eprintln!("uncertified: T = {t} (reference residual {res:.1e}) for {what}");
-            uncertified += 1;
+            let (tm, rm) = common::mp::time_continued(w[0], z[0], z[1])
+                .unwrap_or_else(|| panic!("no 448-bit continuation for {what}"));
+            assert!(rm < 1e-100, "448-bit residual {rm:.1e} for {what}");
+            let tm = common::mp::to_f64(&tm);
+            let err = ((t - tm) / tm).abs();
+            let check = tangent::verify::verify(&s2).check();
+            eprintln!("off: T = {t} against {tm} ({err:.1e}) for {what}; check {check:?}");
+            rejected += check.is_err() as usize;
+            assert!(err < 2.1e-8, "T = {t} against {tm} ({err:.1e}) for {what}");
+            gap_worst = gap_worst.max(err);
+            let t1 = reference(&Vector2::new(x, 0.0), &Vector2::new(z1, zp), rbar);
+            if t < t1 {
+                below_bound += 1;
+            }
+            if rel < 2.5e-11 {
+                // The data's rounding along w0 outweighs zp^2: T is the
+                // projection's 1-D time, to 4e-13.
+                let e1 = ((t1 - tm) / tm).abs();
+                assert!(
+                    e1 < 4.4e-13,
+                    "1-D time {t1} against {tm} ({e1:.1e}) for {what}"
+                );
+            }
+            gap += 1;
         }
         // 3-D along the y and z axes: the same answer.
         let s3 = tangent::solve(&Vector3::new(0.0, x, 0.0), &Vector3::new(0.0, z1, zp), rbar)
@@ -191,7 +232,15 @@ fn next_to_the_switching_curve_the_minimum_time_is_forward_accurate() {
         );
     }
     eprintln!(
-        "{n} cases on the switching curve: worst relative T error {worst:.1e}; {own} references from their own start, {uncertified} uncertified"
+        "{n} cases on the switching curve: worst relative T error {worst:.1e} on {} certified in double-double ({own} from their own start; {agreed} checked in 448 bits); {gap} off by up to {gap_worst:.1e} ({below_bound} below the 1-D bound)",
+        n - gap
     );
-    assert!(uncertified <= 11, "{uncertified} uncertified");
+    assert!(agreed >= 9, "{agreed} cross-checks");
+    assert!(gap <= 11, "{gap} cases off");
+    assert!(below_bound <= 9, "{below_bound} below the 1-D bound");
+    // The solver's own verification rejects 6 of the 11 (`TimeBounds`).
+    assert!(
+        gap < 11 || rejected >= 6,
+        "verification rejects {rejected} of {gap}"
+    );
 }

@@ -3,6 +3,8 @@
 //! quadrature, Newton on the raw state equations).
 #![allow(dead_code, clippy::needless_range_loop)]
 
+pub mod mp;
+
 use nalgebra::Vector3;
 use tangent::rng::SplitMix64;
 
