@@ -122,30 +122,28 @@ fn at_the_goal_the_line_is_the_velocitys() {
 /// Data on the 1-D switching curve with a velocity across it (`w0 = (x, 0)`,
 /// `z0 = (-sqrt(2 rbar x), zp)`, and the same along other axes in 3-D):
 /// `zp` from 1e-12 to 1e-3 of `|z0|`, where `T` depends on the data's last
-/// bits through `Re(J + sqrt 2) ~ |J + sqrt 2|^2`. Each `T` is checked
-/// against a root of the state equations certified by an independent
-/// reference: the double-double one (residual below 1e-26, from its own
-/// start or from the solver's) on 229 of the 240, which the solver equals
-/// to 4 eps; on the other 11, where that one cannot converge, the
-/// 448-bit continuation of `common::mp` (residual below 1e-100), which
-/// agrees with the double-double one to 2 eps wherever both converge.
-/// On those 11 the solver is **not** forward accurate: it returns a
-/// near-root (state residual about 1e-15) whose `T` is off by 5.6e-10 to
-/// 2.0e-8 relative, below the 1-D minimum time of the data's projection on
-/// `w0` (a rigorous lower bound) in 9 of them; `verify().check()` rejects
-/// 6 (`TimeBounds`) and passes 5. They are
-/// 9 at 1.4e-12 to 2.3e-11 of `|z0|`, where the data's rounding along `w0`
-/// outweighs `zp^2` and the true `T` is the projection's 1-D time to 4e-13,
-/// and 2 at 3.7e-9 and 9.4e-9, where `|P|` passes through infinity. The
-/// test holds the solver to these measured figures, and fails if they grow.
+/// bits through `Re(J + sqrt 2) ~ |J + sqrt 2|^2`. Every `T` equals, to
+/// 4 eps, a root of the state equations certified by the independent
+/// double-double reference (residual below 1e-26, from its own start or
+/// from the solver's). Where the solver used to be off (by 5.6e-10 to
+/// 2.0e-8 on 11 of these 240, below the rigorous 1-D lower bound on 9, and
+/// rejected by its own verification on 6: within 2.5e-11 of colinear,
+/// where the data's rounding along `w0` outweighs `zp^2`, and at 3e-9 to
+/// 1e-8, where `|P|` passes through infinity) and on a sample elsewhere,
+/// `T` also equals to 4 eps the 448-bit continuation of `common::mp`
+/// (residual below 1e-100), which equals the double-double reference to
+/// 2 eps, and the solution verifies.
+/// The cases of the scan below on which the solver used to be off.
+const WAS_OFF: [usize; 11] = [3, 6, 10, 11, 15, 17, 24, 27, 36, 95, 105];
+
 #[test]
 fn next_to_the_switching_curve_the_minimum_time_is_forward_accurate() {
     use common::{reference_time, reference_time_from};
     use nalgebra::Vector2;
     use tangent::{plane, Case};
     let mut g = SplitMix64::new(2036092);
-    let (mut worst, mut own, mut agreed) = (0.0f64, 0, 0);
-    let (mut gap, mut gap_worst, mut below_bound, mut rejected) = (0, 0.0f64, 0, 0);
+    let (mut worst, mut own, mut agreed, mut worst_mp) = (0.0f64, 0, 0, 0.0f64);
+    let mut unfollowed = 0;
     let n = 240;
     for k in 0..n {
         let x = 10f64.powf(g.uniform(-1.0, 1.0));
@@ -171,55 +169,56 @@ fn next_to_the_switching_curve_the_minimum_time_is_forward_accurate() {
         let (t_ref, res) = reached.unwrap_or_else(|| {
             reference_time_from(w, z, t, [s2.law.e.x, s2.law.e.y], p_normalized)
         });
-        if res < 1e-26 {
-            let err = ((t - t_ref) / t_ref).abs();
-            assert!(
-                err <= 4.0 * f64::EPSILON,
-                "T = {t} against {t_ref} ({err:.1e}) for {what}"
-            );
-            worst = worst.max(err);
-            own += reached.is_some() as usize;
-            // The second reference against the first, on a sample.
-            if k % 24 == 0 {
-                let (tm, rm) = common::mp::time_continued(w[0], z[0], z[1])
-                    .unwrap_or_else(|| panic!("no 448-bit continuation for {what}"));
-                let tm = common::mp::to_f64(&tm);
-                assert!(rm < 1e-100, "448-bit residual {rm:.1e} for {what}");
-                assert!(
-                    ((tm - t_ref) / t_ref).abs() <= 2.0 * f64::EPSILON,
-                    "the references disagree: {tm} against {t_ref} for {what}"
-                );
-                agreed += 1;
+        assert!(
+            res < 1e-26,
+            "no double-double root near T = {t} (residual {res:e}) for {what}"
+        );
+        let err = ((t - t_ref) / t_ref).abs();
+        assert!(
+            err <= 4.0 * f64::EPSILON,
+            "T = {t} against {t_ref} ({err:.1e}) for {what}"
+        );
+        worst = worst.max(err);
+        own += reached.is_some() as usize;
+        // The 448-bit reference where the solver used to be off, and on a
+        // sample elsewhere (where its path can be followed).
+        let was_off = WAS_OFF.contains(&k);
+        if was_off || k % 24 == 0 {
+            // Where the continuation's path cannot be followed, the
+            // double-double certificate stands alone.
+            match common::mp::time_continued(w[0], z[0], z[1]) {
+                None if !was_off => unfollowed += 1,
+                None => panic!("no 448-bit continuation for {what}"),
+                Some((tm, rm)) => {
+                    assert!(rm < 1e-100, "448-bit residual {rm:.1e} for {what}");
+                    let tm = common::mp::to_f64(&tm);
+                    let e = ((t - tm) / tm).abs();
+                    assert!(
+                        e <= 4.0 * f64::EPSILON,
+                        "T = {t} against {tm} in 448 bits ({e:.1e}) for {what}"
+                    );
+                    assert!(
+                        ((tm - t_ref) / t_ref).abs() <= 2.0 * f64::EPSILON,
+                        "the references disagree: {tm} against {t_ref} for {what}"
+                    );
+                    worst_mp = worst_mp.max(e);
+                    agreed += 1;
+                    if rel < 2.5e-11 {
+                        // The data's rounding along w0 outweighs zp^2: T is the
+                        // projection's 1-D time (a lower bound), to 4e-13.
+                        let t1 = reference(&Vector2::new(x, 0.0), &Vector2::new(z1, zp), rbar);
+                        let e1 = (t1 - tm) / tm;
+                        assert!(
+                            (-4.4e-13..=2.0 * f64::EPSILON).contains(&e1),
+                            "1-D time {t1} against {tm} ({e1:.1e}) for {what}"
+                        );
+                    }
+                    assert!(
+                        tangent::verify::verify(&s2).check().is_ok(),
+                        "verification fails for {what}"
+                    );
+                }
             }
-        } else {
-            assert!(
-                rel < 2.5e-11 || (3e-9..1e-8).contains(&rel),
-                "no double-double root near T = {t} (residual {res:e}) for {what}"
-            );
-            let (tm, rm) = common::mp::time_continued(w[0], z[0], z[1])
-                .unwrap_or_else(|| panic!("no 448-bit continuation for {what}"));
-            assert!(rm < 1e-100, "448-bit residual {rm:.1e} for {what}");
-            let tm = common::mp::to_f64(&tm);
-            let err = ((t - tm) / tm).abs();
-            let check = tangent::verify::verify(&s2).check();
-            eprintln!("off: T = {t} against {tm} ({err:.1e}) for {what}; check {check:?}");
-            rejected += check.is_err() as usize;
-            assert!(err < 2.1e-8, "T = {t} against {tm} ({err:.1e}) for {what}");
-            gap_worst = gap_worst.max(err);
-            let t1 = reference(&Vector2::new(x, 0.0), &Vector2::new(z1, zp), rbar);
-            if t < t1 {
-                below_bound += 1;
-            }
-            if rel < 2.5e-11 {
-                // The data's rounding along w0 outweighs zp^2: T is the
-                // projection's 1-D time, to 4e-13.
-                let e1 = ((t1 - tm) / tm).abs();
-                assert!(
-                    e1 < 4.4e-13,
-                    "1-D time {t1} against {tm} ({e1:.1e}) for {what}"
-                );
-            }
-            gap += 1;
         }
         // 3-D along the y and z axes: the same answer.
         let s3 = tangent::solve(&Vector3::new(0.0, x, 0.0), &Vector3::new(0.0, z1, zp), rbar)
@@ -232,15 +231,7 @@ fn next_to_the_switching_curve_the_minimum_time_is_forward_accurate() {
         );
     }
     eprintln!(
-        "{n} cases on the switching curve: worst relative T error {worst:.1e} on {} certified in double-double ({own} from their own start; {agreed} checked in 448 bits); {gap} off by up to {gap_worst:.1e} ({below_bound} below the 1-D bound)",
-        n - gap
+        "{n} cases on the switching curve: worst relative T error {worst:.1e} ({own} references from their own start); {agreed} checked in 448 bits, worst {worst_mp:.1e}; {unfollowed} not followed in 448 bits"
     );
-    assert!(agreed >= 9, "{agreed} cross-checks");
-    assert!(gap <= 11, "{gap} cases off");
-    assert!(below_bound <= 9, "{below_bound} below the 1-D bound");
-    // The solver's own verification rejects 6 of the 11 (`TimeBounds`).
-    assert!(
-        gap < 11 || rejected >= 6,
-        "verification rejects {rejected} of {gap}"
-    );
+    assert!(agreed >= 11 + 8, "{agreed} checked in 448 bits");
 }

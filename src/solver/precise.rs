@@ -15,7 +15,11 @@
 //!   either side of `|P| = infinity` (the control's turn a sliver at the end
 //!   of the move, or none), and the f64 solve may land on the wrong one;
 //! * then, where that leaves a state residual above rounding, on the four
-//!   state equations `z + v A(P) = 0`, `w - |v| v B(P) = 0` in `(v, 1/P)`.
+//!   state equations `z + v A(P) = 0`, `w - |v| v B(P) = 0` in `(v, 1/P)`;
+//! * where neither converges a little off colinear, by continuation in the
+//!   perpendicular velocity from data where they do ([`continued`]), on the
+//!   state equations with the moments in closed form in `1/P`
+//!   ([`full_q`]).
 //!
 //! A result is taken only when it solves the state equations to far below
 //! f64's resolution of them; otherwise the caller keeps its f64 solution.
@@ -160,6 +164,71 @@ pub(crate) fn full(p: [Dd; 2]) -> Option<Full> {
     })
 }
 
+/// `asinh t` in double-double, to about 1e-32 absolute (what the moments
+/// of [`full_q`] need: it enters them multiplied by `Im Q`).
+fn asinh(t: Dd) -> Dd {
+    if t.hi < 0.0 {
+        return -asinh(-t);
+    }
+    if t.hi > 1e30 {
+        // asinh t = ln(2 t) + 1/(4 t^2) - ...
+        return t.scale(2.0).ln();
+    }
+    (t + (t * t + Dd::ONE).sqrt()).ln()
+}
+
+/// `A'`, `B'` of the control `u = (Q + s)/|Q + s|` and their derivatives in
+/// `Q = a + i b` (`[i][j] = d A'_i / d Q_j`), in double-double from the
+/// closed forms (`rho = |Q + s|`, `L = asinh((a + s)/|b|)`, each bracket
+/// taken from `s = 0` to `1`): `A' = [rho] + i b [L]`,
+/// `Int s u = [((a + s) rho - b^2 L)/2 - a rho] + i b [rho - a L]`,
+/// `B' = A' - Int s u`. Smooth through `Q = 0` (`|P| = infinity`) off the
+/// real axis; `None` on it (`b = 0`) or for non-finite `Q`. With
+/// `P = 1/Q`, `A(P) = (P/|P|) A'(Q)` and `B(P) = (P/|P|) B'(Q)`.
+fn full_q(q: [Dd; 2]) -> Option<Full> {
+    let (a, b) = (q[0], q[1]);
+    if b.hi == 0.0 || !(a.hi.is_finite() && b.hi.is_finite()) {
+        return None;
+    }
+    let beta = if b.hi < 0.0 { -b } else { b };
+    let b2 = b * b;
+    let mut out = Full {
+        a: [Dd::ZERO; 2],
+        b: [Dd::ZERO; 2],
+        da: [[Dd::ZERO; 2]; 2],
+        db: [[Dd::ZERO; 2]; 2],
+    };
+    for (s, sign) in [(0.0, -1.0), (1.0, 1.0)] {
+        let y = a + Dd::from(s);
+        let rho = (y * y + b2).sqrt();
+        let l = asinh(y / beta);
+        let inv_rho = Dd::ONE / rho;
+        let y_rho = y * inv_rho;
+        // A' and Int s u at this end, and their derivatives in (a, b).
+        let ar = rho;
+        let ai = b * l;
+        let sr = (y * rho - b2 * l).scale(0.5) - a * rho;
+        let si = b * (rho - a * l);
+        let dar = [y_rho, b * inv_rho];
+        let dai = [b * inv_rho, l - y_rho];
+        let s_rho = inv_rho.scale(s);
+        let dsr = [-(b2 + a * y) * inv_rho, b * (s_rho - l)];
+        let dsi = [b * (s_rho - l), rho - a * l + (b2 + a * y) * inv_rho];
+        let acc = |x: &mut Dd, v: Dd| *x = *x + v.scale(sign);
+        acc(&mut out.a[0], ar);
+        acc(&mut out.a[1], ai);
+        acc(&mut out.b[0], ar - sr);
+        acc(&mut out.b[1], ai - si);
+        for j in 0..2 {
+            acc(&mut out.da[0][j], dar[j]);
+            acc(&mut out.da[1][j], dai[j]);
+            acc(&mut out.db[0][j], dar[j] - dsr[j]);
+            acc(&mut out.db[1][j], dai[j] - dsi[j]);
+        }
+    }
+    Some(out)
+}
+
 /// The polished solution.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Polished {
@@ -255,6 +324,7 @@ pub(crate) struct Data {
 /// closed forms do not apply: `|P| < 1/4`, or the costate line through the
 /// origin); the caller keeps its f64 solution then.
 pub(crate) fn polish(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
+    let mut close = None;
     for start in [p, [-p[0], -p[1]]] {
         if let Some((q, residual)) = polish_shape(data, start) {
             if residual <= STATE_ACCEPTED {
@@ -263,12 +333,14 @@ pub(crate) fn polish(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
             if let Some(r) = polish_state(data, q.v, q.p) {
                 return Some(r);
             }
-            if residual <= STATE_CLOSE {
-                return Some(q);
+            if residual <= STATE_CLOSE && close.is_none() {
+                close = Some(q);
             }
         }
     }
     polish_state(data, v, p)
+        .or_else(|| continued(data))
+        .or(close)
 }
 
 fn finish(v: Cd, p: [Dd; 2]) -> Polished {
@@ -514,6 +586,115 @@ fn polish_state(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
     (rn <= STATE_CONVERGED).then(|| finish(v, inverse(q)))
 }
 
+/// Data whose perpendicular velocity is below this fraction of the velocity
+/// along `w` are finished by [`continued`] when nothing else converges.
+const CONTINUE_BELOW: f64 = 1e-4;
+
+/// [`continued`] starts from the data with this perpendicular velocity
+/// (relative to the velocity along `w`), where the f64 solve and its
+/// finish converge.
+const CONTINUE_FROM: f64 = 1e-3;
+
+/// Continuation steps at most, taken or halved.
+const CONTINUE_STEPS: usize = 200;
+
+/// Data next to the 1-D switching curve and a little off colinear
+/// (`|z_perp| < 1e-4 |z_along|`), where the shape and state Newton do not
+/// converge: there the rounding of the data along `w` (`z_along^2/2 - w`, a
+/// few ulps) can outweigh `z_perp^2`, and the f64 solve lands on a
+/// near-root of the state equations (residual about 1e-15) whose `T` is off
+/// by up to 2e-8. Continued instead from the same data with
+/// `z_perp = 1e-3 |z_along|` (solved in f64 and finished on the state
+/// equations) down to the data's own `z_perp`, in geometric steps, each
+/// finished on the state equations in `(v P/|P|, 1/P)` with the moments of
+/// [`full_q`], smooth through `|P| = infinity`; a step that does not
+/// converge is halved, one that does lengthens. `None` if the start does
+/// not converge or the steps shrink below a thousandth of a decade.
+fn continued(data: Data) -> Option<Polished> {
+    use nalgebra::Vector2;
+    let (wx, z1, zp) = (data.wx, data.z[0], data.z[1]);
+    if !(zp.hi.abs() < CONTINUE_BELOW * z1.hi.abs()) || zp.hi == 0.0 {
+        return None;
+    }
+    let zp0 = (CONTINUE_FROM * z1.hi.abs()).copysign(zp.hi);
+    let s = super::solve(&Vector2::new(wx.hi, 0.0), &Vector2::new(z1.hi, zp0), 1.0).ok()?;
+    let super::Case::Planar { p_normalized, .. } = s.case else {
+        return None;
+    };
+    // v' = v P/|P| = T e P/|P|, q = 1/P.
+    let (t, e) = (s.t_final(), s.law.e);
+    let pd = [Dd::from(p_normalized[0]), Dd::from(p_normalized[1])];
+    let n = (pd[0] * pd[0] + pd[1] * pd[1]).sqrt();
+    let v = Cd {
+        re: Dd::from(t * e.x),
+        im: Dd::from(t * e.y),
+    }
+    .mul(Cd {
+        re: pd[0] / n,
+        im: pd[1] / n,
+    });
+    let at_zp = |zp: Dd| Data { wx, z: [z1, zp] };
+    let (mut x, rn) = state_newton_q(at_zp(Dd::from(zp0)), (v, inverse(pd)))?;
+    if rn > STATE_CONVERGED {
+        return None;
+    }
+    // log10(|zp| / |zp0|), walked from 0 down to `goal`.
+    let goal = (zp.hi / zp0).log10();
+    let (mut at, mut step) = (0.0f64, -0.25f64);
+    for _ in 0..CONTINUE_STEPS {
+        if at <= goal {
+            // v = v' Q/|Q|, P = 1/Q.
+            let (v, q) = x;
+            let nq = (q[0] * q[0] + q[1] * q[1]).sqrt();
+            let v = v.mul(Cd {
+                re: q[0] / nq,
+                im: q[1] / nq,
+            });
+            return Some(finish(v, inverse(q)));
+        }
+        let next = (at + step).max(goal);
+        let zn = if next == goal {
+            zp
+        } else {
+            Dd::from(zp0 * 10f64.powf(next))
+        };
+        match state_newton_q(at_zp(zn), x) {
+            Some((xn, rn)) if rn <= STATE_CONVERGED => {
+                (x, at) = (xn, next);
+                step = (step * 1.5).max(-1.0);
+            }
+            _ => {
+                step *= 0.5;
+                if step > -1e-3 {
+                    return None;
+                }
+            }
+        }
+    }
+    None
+}
+
+/// Newton on the state equations in `(v', q)`, `v' = v P/|P|`, `q = 1/P`,
+/// with the moments of [`full_q`]: the last point and its residual.
+fn state_newton_q(data: Data, start: (Cd, [Dd; 2])) -> Option<((Cd, [Dd; 2]), f64)> {
+    let inv_scale = 1.0 / data_scale(data)?;
+    let eval = |(v, q): (Cd, [Dd; 2])| {
+        let (r, jac) = state(data, v, &full_q(q)?, inv_scale);
+        let rn = r.iter().map(|x| x.hi * x.hi).sum::<f64>().sqrt();
+        Some((rn, solve4(jac, [-r[0], -r[1], -r[2], -r[3]])))
+    };
+    let apply = |(v, q): (Cd, [Dd; 2]), s: &[Dd; 4], l: f64| {
+        (
+            Cd {
+                re: v.re + s[0].scale(l),
+                im: v.im + s[1].scale(l),
+            },
+            [q[0] + s[2].scale(l), q[1] + s[3].scale(l)],
+        )
+    };
+    newton(start, eval, apply, STATE_CONVERGED)
+}
+
 /// `m x = r` by Gaussian elimination with partial pivoting in
 /// double-double; `None` when a pivot vanishes.
 #[allow(clippy::needless_range_loop)] // row and column indices, as written
@@ -595,6 +776,66 @@ mod tests {
             }
         }
         (a, b)
+    }
+
+    #[test]
+    fn the_moments_in_one_over_p_are_the_moments_in_p_turned() {
+        // A(P) = (P/|P|) A'(1/P), B likewise, on both sides of |P| = 1 and
+        // with the turn inside and outside the move.
+        for p in [
+            [0.5, 0.3],
+            [-0.6, 0.8],
+            [2.0, -1.5],
+            [-1.2, 0.4],
+            [-40.0, 3.0],
+            [1e6, -2e3],
+        ] {
+            let pd = [Dd::from(p[0]), Dd::from(p[1])];
+            let m = full(pd).expect("|P| >= 1/4");
+            let n = (pd[0] * pd[0] + pd[1] * pd[1]).sqrt();
+            let ph = Cd {
+                re: pd[0] / n,
+                im: pd[1] / n,
+            };
+            let mq = full_q(inverse(pd)).expect("off the real axis");
+            for (x, y) in [(m.a, mq.a), (m.b, mq.b)] {
+                let turned = ph.mul(Cd { re: y[0], im: y[1] });
+                for (u, v) in [(x[0], turned.re), (x[1], turned.im)] {
+                    let e = (u - v).value().abs();
+                    assert!(e < 1e-28, "P = {p:?}: {u:?} against {v:?} ({e:e})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_derivatives_in_one_over_p_match_differences() {
+        // Central differences of step h in double-double: error h^2 (1e-18)
+        // over the scale of the turn, which these Q keep near 1.
+        for q in [[0.3, 0.2], [-0.5, 0.4], [-1.2, -0.3], [0.05, -0.6]] {
+            let qd = [Dd::from(q[0]), Dd::from(q[1])];
+            let m = full_q(qd).expect("off the real axis");
+            let h = 2f64.powi(-30);
+            for j in 0..2 {
+                let mut up = qd;
+                let mut dn = qd;
+                up[j] = up[j] + Dd::from(h);
+                dn[j] = dn[j] - Dd::from(h);
+                let (mu, md) = (full_q(up).unwrap(), full_q(dn).unwrap());
+                for i in 0..2 {
+                    let fa = ((mu.a[i] - md.a[i]).scale(0.5 / h)).value();
+                    let fb = ((mu.b[i] - md.b[i]).scale(0.5 / h)).value();
+                    let (ea, eb) = (
+                        (fa - m.da[i][j].value()).abs(),
+                        (fb - m.db[i][j].value()).abs(),
+                    );
+                    assert!(
+                        ea < 1e-14 && eb < 1e-14,
+                        "Q = {q:?}, [{i}][{j}]: {ea:e}, {eb:e}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

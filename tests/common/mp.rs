@@ -25,6 +25,10 @@
 
 use astro_float::{BigFloat, Consts, RoundingMode};
 
+/// Continuation steps at most, taken or halved: a path that needs more is
+/// given up (as one that needs steps below 1e-6 of a decade).
+const STEPS: usize = 300;
+
 /// Working precision in bits.
 const PREC: usize = 448;
 const RM: RoundingMode = RoundingMode::ToEven;
@@ -205,7 +209,9 @@ fn newton(
 /// where Newton from the f64 solver's answer certifies at once, down to
 /// `zp` in geometric steps that shrink where Newton does not certify
 /// (residual below 1e-100) and grow where it does. `None` when the steps
-/// shrink below 1e-6 of a decade.
+/// shrink below 1e-6 of a decade or run out: near `zp = 5e-6 |z1|` the path of some
+/// data passes so close to `Q = 0`, where the moments are not smooth, that
+/// it cannot be followed.
 pub fn time_continued(wx: f64, z1: f64, zp: f64) -> Option<(F, f64)> {
     use nalgebra::Vector2;
     let mut cc = Consts::new().expect("astro-float constants");
@@ -247,11 +253,24 @@ pub fn time_continued(wx: f64, z1: f64, zp: f64) -> Option<(F, f64)> {
         }
     };
     let mut res = res;
-    while at > goal {
+    let mut previous: Option<([F; 4], f64)> = None;
+    for _ in 0..STEPS {
+        if at <= goal {
+            return Some((hypot(&u[0], &u[1]), res));
+        }
         let next = (at + step).max(goal);
         let zn = zp_at(next, &mut cc);
-        let (un, rn) = newton(u.clone(), &w, &data(&zn), 12, &mut cc);
+        // The secant through the last two solutions predicts the next.
+        let guess = match &previous {
+            Some((up, ap)) => {
+                let k = f((next - at) / (at - ap));
+                std::array::from_fn(|j| add(&u[j], &mul(&k, &sub(&u[j], &up[j]))))
+            }
+            None => u.clone(),
+        };
+        let (un, rn) = newton(guess, &w, &data(&zn), 20, &mut cc);
         if rn < 1e-100 {
+            previous = Some((u, at));
             (u, res, at) = (un, rn, next);
             step = (step * 1.5).max(-1.0);
         } else {
@@ -261,5 +280,5 @@ pub fn time_continued(wx: f64, z1: f64, zp: f64) -> Option<(F, f64)> {
             }
         }
     }
-    Some((hypot(&u[0], &u[1]), res))
+    None
 }
