@@ -563,17 +563,7 @@ fn polish_state(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
             row[2] = c0 * w[0] + c1 * w[1];
             row[3] = c1 * w[0] - c0 * w[1];
         }
-        let rn = r.iter().map(|x| x.hi * x.hi).sum::<f64>().sqrt();
-        Some((rn, solve4(jac, [-r[0], -r[1], -r[2], -r[3]])))
-    };
-    let apply = |(v, q): (Cd, [Dd; 2]), s: &[Dd; 4], l: f64| {
-        (
-            Cd {
-                re: v.re + s[0].scale(l),
-                im: v.im + s[1].scale(l),
-            },
-            [q[0] + s[2].scale(l), q[1] + s[3].scale(l)],
-        )
+        Some(newton_step(r, jac))
     };
     let start = (
         Cd {
@@ -582,7 +572,7 @@ fn polish_state(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
         },
         inverse([Dd::from(p[0]), Dd::from(p[1])]),
     );
-    let ((v, q), rn) = newton(start, eval, apply, STATE_CONVERGED)?;
+    let ((v, q), rn) = newton(start, eval, step_vq, STATE_CONVERGED)?;
     (rn <= STATE_CONVERGED).then(|| finish(v, inverse(q)))
 }
 
@@ -680,19 +670,26 @@ fn state_newton_q(data: Data, start: (Cd, [Dd; 2])) -> Option<((Cd, [Dd; 2]), f6
     let inv_scale = 1.0 / data_scale(data)?;
     let eval = |(v, q): (Cd, [Dd; 2])| {
         let (r, jac) = state(data, v, &full_q(q)?, inv_scale);
-        let rn = r.iter().map(|x| x.hi * x.hi).sum::<f64>().sqrt();
-        Some((rn, solve4(jac, [-r[0], -r[1], -r[2], -r[3]])))
+        Some(newton_step(r, jac))
     };
-    let apply = |(v, q): (Cd, [Dd; 2]), s: &[Dd; 4], l: f64| {
-        (
-            Cd {
-                re: v.re + s[0].scale(l),
-                im: v.im + s[1].scale(l),
-            },
-            [q[0] + s[2].scale(l), q[1] + s[3].scale(l)],
-        )
-    };
-    newton(start, eval, apply, STATE_CONVERGED)
+    newton(start, eval, step_vq, STATE_CONVERGED)
+}
+
+/// The residual's size and the Newton step `-jac^-1 r`.
+fn newton_step(r: [Dd; 4], jac: [[Dd; 4]; 4]) -> (f64, Option<[Dd; 4]>) {
+    let rn = r.iter().map(|x| x.hi * x.hi).sum::<f64>().sqrt();
+    (rn, solve4(jac, [-r[0], -r[1], -r[2], -r[3]]))
+}
+
+/// `(v, q) + l s`, for Newton in `(v, q)`.
+fn step_vq((v, q): (Cd, [Dd; 2]), s: &[Dd; 4], l: f64) -> (Cd, [Dd; 2]) {
+    (
+        Cd {
+            re: v.re + s[0].scale(l),
+            im: v.im + s[1].scale(l),
+        },
+        [q[0] + s[2].scale(l), q[1] + s[3].scale(l)],
+    )
 }
 
 /// `m x = r` by Gaussian elimination with partial pivoting in
