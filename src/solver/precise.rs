@@ -47,6 +47,15 @@ impl Cd {
         (self.re * self.re + self.im * self.im).sqrt()
     }
 
+    /// `self / |self|`.
+    fn unit(self) -> Cd {
+        let n = self.norm();
+        Cd {
+            re: self.re / n,
+            im: self.im / n,
+        }
+    }
+
     fn value(self) -> Complex<f64> {
         Complex::new(self.re.value(), self.im.value())
     }
@@ -319,10 +328,12 @@ pub(crate) struct Data {
 /// surface in double-double: Newton on the shape equation `J(P) = J_data`
 /// (`v` eliminated) from `P` and from `-P`, each result finished on the
 /// four state equations in `(v, 1/P)` where its state residual is above
-/// [`crate::tolerances::PRECISE_STATE_ACCEPTED`], and the state equations from `(v, P)` if no shape
-/// solve converges. `None` when nothing reaches its acceptance (or the
-/// closed forms do not apply: `|P| < 1/4`, or the costate line through the
-/// origin); the caller keeps its f64 solution then.
+/// [`crate::tolerances::PRECISE_STATE_ACCEPTED`]; if none is finished, the
+/// state equations from `(v, P)`, then [`continued`], then the first shape
+/// solution within [`crate::tolerances::PRECISE_STATE_CLOSE`]. `None` when
+/// nothing reaches its acceptance (or the closed forms do not apply:
+/// `|P| < 1/4`, or the costate line through the origin); the caller keeps
+/// its f64 solution then.
 pub(crate) fn polish(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
     let mut close = None;
     for start in [p, [-p[0], -p[1]]] {
@@ -599,7 +610,9 @@ const CONTINUE_STEPS: usize = 200;
 /// finished on the state equations in `(v P/|P|, 1/P)` with the moments of
 /// [`full_q`], smooth through `|P| = infinity`; a step that does not
 /// converge is halved, one that does lengthens. `None` if the start does
-/// not converge or the steps shrink below a thousandth of a decade.
+/// not converge, or the steps shrink below a thousandth of a decade or run
+/// out ([`CONTINUE_STEPS`]). The start's own solve cannot continue in turn:
+/// its `z_perp` is above [`CONTINUE_BELOW`].
 fn continued(data: Data) -> Option<Polished> {
     use nalgebra::Vector2;
     let (wx, z1, zp) = (data.wx, data.z[0], data.z[1]);
@@ -614,15 +627,17 @@ fn continued(data: Data) -> Option<Polished> {
     // v' = v P/|P| = T e P/|P|, q = 1/P.
     let (t, e) = (s.t_final(), s.law.e);
     let pd = [Dd::from(p_normalized[0]), Dd::from(p_normalized[1])];
-    let n = (pd[0] * pd[0] + pd[1] * pd[1]).sqrt();
     let v = Cd {
         re: Dd::from(t * e.x),
         im: Dd::from(t * e.y),
     }
-    .mul(Cd {
-        re: pd[0] / n,
-        im: pd[1] / n,
-    });
+    .mul(
+        Cd {
+            re: pd[0],
+            im: pd[1],
+        }
+        .unit(),
+    );
     let at_zp = |zp: Dd| Data { wx, z: [z1, zp] };
     let (mut x, rn) = state_newton_q(at_zp(Dd::from(zp0)), (v, inverse(pd)))?;
     if rn > STATE_CONVERGED {
@@ -635,11 +650,7 @@ fn continued(data: Data) -> Option<Polished> {
         if at <= goal {
             // v = v' Q/|Q|, P = 1/Q.
             let (v, q) = x;
-            let nq = (q[0] * q[0] + q[1] * q[1]).sqrt();
-            let v = v.mul(Cd {
-                re: q[0] / nq,
-                im: q[1] / nq,
-            });
+            let v = v.mul(Cd { re: q[0], im: q[1] }.unit());
             return Some(finish(v, inverse(q)));
         }
         let next = (at + step).max(goal);
@@ -789,11 +800,11 @@ mod tests {
         ] {
             let pd = [Dd::from(p[0]), Dd::from(p[1])];
             let m = full(pd).expect("|P| >= 1/4");
-            let n = (pd[0] * pd[0] + pd[1] * pd[1]).sqrt();
             let ph = Cd {
-                re: pd[0] / n,
-                im: pd[1] / n,
-            };
+                re: pd[0],
+                im: pd[1],
+            }
+            .unit();
             let mq = full_q(inverse(pd)).expect("off the real axis");
             for (x, y) in [(m.a, mq.a), (m.b, mq.b)] {
                 let turned = ph.mul(Cd { re: y[0], im: y[1] });
