@@ -63,6 +63,9 @@ pub struct BenchReport {
     pub mean_t: f64,
     /// Cases that returned an error.
     pub failures: usize,
+    /// The build of the solver timed: [`crate::solver::isa`], or
+    /// `"baseline"` for [`run_portable`].
+    pub isa: &'static str,
 }
 
 fn quantile(sorted: &[f64], q: f64) -> f64 {
@@ -76,6 +79,20 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 /// Runs the benchmark: 10^4 warm-up solves, then every case timed alone,
 /// then the cases in batches of 1000.
 pub fn run(n: usize, seed: u64) -> BenchReport {
+    run_with(n, seed, solve, crate::solver::isa())
+}
+
+/// [`run`] on the baseline build of the solver
+/// ([`crate::solver::solve_portable`]), to time what the AVX2 and FMA
+/// build gains on this CPU.
+pub fn run_portable(n: usize, seed: u64) -> BenchReport {
+    run_with(n, seed, crate::solver::solve_portable, "baseline")
+}
+
+type Solve3 =
+    fn(&Vector3<f64>, &Vector3<f64>, f64) -> Result<crate::Solution<3>, crate::SolveError>;
+
+fn run_with(n: usize, seed: u64, solve: Solve3, isa: &'static str) -> BenchReport {
     let cases = cases(n.max(1), seed);
     crate::warm_up();
     for k in 0..10_000 {
@@ -125,5 +142,6 @@ pub fn run(n: usize, seed: u64) -> BenchReport {
             f64::NAN
         },
         failures,
+        isa,
     }
 }

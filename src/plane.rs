@@ -134,6 +134,7 @@ fn norm_of<const N: usize>(v: &SVector<f64, N>, m: f64) -> f64 {
 }
 
 /// Reduces `(w0, z0)` (finite) to the plane.
+#[inline(always)]
 pub fn reduce<const N: usize>(w0: &SVector<f64, N>, z0: &SVector<f64, N>) -> Reduction<N> {
     let (mw, mz) = (w0.amax(), z0.amax());
     // The usual data needs no rescaling; the branch is taken on a

@@ -293,3 +293,62 @@ fn cases_the_ten_million_runs_found_stay_solved() {
         );
     }
 }
+
+/// `solve` runs an AVX2 and FMA build of the solver where the CPU has them
+/// (`tangent::solver::isa`); it must answer exactly as the baseline build
+/// (`solve_portable`), bit for bit, on every family (each path of the
+/// solver: fits, table, 1-D, double-double and continued finishes, the
+/// ends of the f64 range) and on bad input. Compared as `Debug` text, which
+/// tells every f64 apart (`-0.0` from `0.0`) and equates an error carrying
+/// NaN with itself.
+#[test]
+fn the_dispatched_build_answers_as_the_portable_one_bit_for_bit() {
+    use nalgebra::Vector3;
+    use rayon::prelude::*;
+    use tangent::solver::solve_portable;
+    eprintln!("solve runs the {} build here", tangent::solver::isa());
+    let mut cases: Vec<_> = FAMILIES
+        .iter()
+        .enumerate()
+        .flat_map(|(k, name)| family(name, 100_000, 77 + k as u64))
+        .collect();
+    // Next to the 1-D switching curve, where the continued finish runs
+    // (colinear_switching.rs), at the ends of the range, and bad input.
+    for k in 0..40 {
+        let zp = 10f64.powf(-12.0 + 0.2 * k as f64);
+        cases.push((
+            Vector3::new(0.4608, 0.0, 0.0),
+            Vector3::new(-0.96, zp, 0.0),
+            1.0,
+        ));
+    }
+    cases.push((
+        Vector3::new(1e-300, 0.0, 0.0),
+        Vector3::new(0.0, 1e-300, 0.0),
+        1e300,
+    ));
+    cases.push((
+        Vector3::new(1e300, 0.0, 0.0),
+        Vector3::new(0.0, 1e150, 0.0),
+        1e-10,
+    ));
+    cases.push((Vector3::new(f64::NAN, 0.0, 0.0), Vector3::zeros(), 1.0));
+    cases.push((Vector3::new(1.0, 0.0, 0.0), Vector3::zeros(), -0.0));
+    let differ: Vec<String> = cases
+        .par_iter()
+        .filter_map(|(w, z, r)| {
+            let (a, b) = (
+                format!("{:?}", solve(w, z, *r)),
+                format!("{:?}", solve_portable(w, z, *r)),
+            );
+            (a != b).then(|| format!("w0 = {w:?}, z0 = {z:?}, rbar = {r}:\n{a}\n{b}"))
+        })
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "{} of {} differ, e.g. {}",
+        differ.len(),
+        cases.len(),
+        differ[0]
+    );
+}

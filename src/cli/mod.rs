@@ -229,6 +229,10 @@ pub enum Command {
         /// Seed of the generator.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Time the baseline build of the solver (no AVX2 or FMA) instead
+        /// of the one this CPU runs.
+        #[arg(long)]
+        portable: bool,
     },
     /// Open-loop-feedback re-planning: simulate the double integrator at
     /// rate_hz, re-solving the minimum-time problem from the measured state
@@ -577,7 +581,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::Solve { file, threads } => solve::run(file.as_deref(), threads),
         Command::Verify { file, threads } => solve::run_verify(file.as_deref(), threads),
         Command::Trajectory { problem: p, rate } => trajectory::run(&p.w0, &p.z0, p.rbar, rate),
-        Command::Bench { n, seed } => bench::run(n, seed),
+        Command::Bench { n, seed, portable } => bench::run(n, seed, portable),
         Command::Plot {
             command:
                 PlotCommand::Solve {

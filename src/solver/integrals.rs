@@ -150,7 +150,7 @@ impl Line {
 
     /// The closed forms over `[0, s]`, with the intermediate values that the
     /// derivatives reuse.
-    #[inline]
+    #[inline(always)]
     fn closed(&self, s: f64) -> Closed {
         let (a, x0, d) = (self.a, self.x0, self.d);
         let xe = x0 + a * s;
@@ -257,6 +257,7 @@ impl Line {
     }
 
     /// `A`, `B` and their derivatives with respect to `P` over `[0, 1]`.
+    #[inline(always)]
     pub fn full(&self) -> FullMoments {
         if self.a < SMALL_P {
             return self.full_quadrature();

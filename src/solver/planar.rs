@@ -139,7 +139,7 @@ pub(crate) fn near_bang_bang(p: V2) -> bool {
 
 /// `G = J(P) + sqrt 2` with its derivatives in `P` (`dJ/dPx`, `dJ/dPy`) and
 /// the moments, at one `P`.
-#[inline]
+#[inline(always)]
 pub(crate) fn eval_p(p: V2) -> (C64, [C64; 2], FullMoments) {
     let m = Line::new(p).full();
     let a = cx(m.a);
@@ -211,7 +211,7 @@ fn first_order(v: V2, d: &super::integrals::M2, dp: C64) -> V2 {
 /// to first order, as [`newton`]'s last one in `(xi, eta)`, without the
 /// exponentials that map those to `P`. `None` when the start is not close
 /// enough for that (the caller runs [`newton`]).
-#[inline]
+#[inline(always)]
 pub(crate) fn newton_from_p(g_d: C64, p: V2) -> Option<Converged> {
     let gd_norm = g_d.norm_sqr().sqrt();
     // Checked before the evaluation too, which is wasted where these fail.
@@ -458,6 +458,7 @@ fn shape_step(c0: C64, c1: C64, r: C64) -> Option<(f64, f64)> {
 
 /// Solves the shape equations from the fitted start where there is one
 /// ([`super::start_fit`]), else from the table's.
+#[inline(always)]
 pub(crate) fn solve_shape(g_d: C64) -> Converged {
     solve_shape_with(g_d, true)
 }
@@ -468,6 +469,7 @@ pub(crate) fn solve_shape_from_table(g_d: C64) -> Converged {
     solve_shape_with(g_d, false)
 }
 
+#[inline(always)]
 fn solve_shape_with(g_d: C64, fitted: bool) -> Converged {
     let edge = table::edge_start(g_d);
     let mut start = match table::pole_start(g_d) {

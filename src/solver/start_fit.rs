@@ -286,7 +286,7 @@ fn sum(coef: &[[f64; 2]; CELL_TERMS], x: f64, y: f64) -> [f64; 2] {
 /// The fitted start for `G` (reflected for `Im G < 0`: `P` conjugated,
 /// `eta` negated), or `None` outside the fitted range or in a cell without
 /// a fit.
-#[inline]
+#[inline(always)]
 pub(crate) fn start(g: Complex<f64>) -> Option<Fitted> {
     let n2 = g.norm_sqr();
     let (norm, rho) = (n2.sqrt(), 0.5 * n2.ln());

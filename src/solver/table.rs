@@ -156,6 +156,7 @@ const P_POLE: f64 = -(2.0 + std::f64::consts::SQRT_2);
 
 /// Newton start for `|J| -> inf` (`w0 -> 0`), above the table: there
 /// `B = -|A|^3 conj(J / A) / |J|^3` is small and `P = P* + (dB/dP)^-1 B`.
+#[inline(always)]
 pub(crate) fn pole_start(g: Complex<f64>) -> Option<Shape> {
     let j = g - std::f64::consts::SQRT_2;
     // |J| > e^(RHO_MAX - 1), compared without a logarithm.
@@ -195,6 +196,7 @@ pub(crate) fn pole_start(g: Complex<f64>) -> Option<Shape> {
 
 /// Newton start from the edge chart, for data near the switching surface
 /// whose `kappa` lies on the edge; `None` elsewhere.
+#[inline(always)]
 pub(crate) fn edge_start(g: Complex<f64>) -> Option<Shape> {
     let gn = g.norm_sqr().sqrt();
     if !(gn < crate::tolerances::NEAR_SWITCHING_SURFACE) {
