@@ -100,6 +100,13 @@ fn trajectory_and_bench_print_json() {
     assert_eq!(v["failures"], 0);
     assert!(v["per_call_ns"]["median"].as_f64().unwrap() > 0.0);
     assert!(v["mean_T"].as_f64().unwrap() > 0.5);
+    assert_eq!(v["isa"], tangent::solver::isa());
+    // The baseline build: the same cases, the same answers.
+    let (code, out, _) = tangent(&["bench", "--n", "2000", "--seed", "7", "--portable"], "");
+    assert_eq!(code, 0);
+    let p: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(p["isa"], "baseline");
+    assert_eq!(p["mean_T"], v["mean_T"]);
 }
 
 fn urdf(name: &str) -> String {

@@ -344,7 +344,7 @@ unsafe fn solve_avx2_fma<const N: usize>(
 
 /// [`solve`] as compiled for the target's baseline instruction set (plain
 /// x86-64: SSE2), whatever the CPU. [`solve`] runs an AVX2 and FMA build
-/// of this same code where the CPU has them (12% faster on the bench's
+/// of this same code where the CPU has them (5-10% faster on the bench's
 /// data); the answers are the same bit for bit, so this is for checking
 /// that, or for timing the baseline.
 ///
