@@ -287,6 +287,9 @@ fn check<const N: usize>(
 /// Minimum-time solution from `(w0, z0)` to rest at the origin under
 /// `||r|| <= rbar`. `w0` is the position relative to the goal.
 ///
+/// On x86-64 CPUs with AVX2 and FMA this runs a build of the solver for
+/// them ([`isa`]); elsewhere, [`solve_portable`]. The answers are the same.
+///
 /// ```
 /// use nalgebra::Vector2;
 /// let s = tangent::solve(&Vector2::new(15.0, 10.0), &Vector2::new(-1.0, 4.0), 1.0).unwrap();
