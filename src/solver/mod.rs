@@ -331,7 +331,7 @@ pub fn isa() -> &'static str {
 /// (`#[inline(always)]`), so its `mul_add`s are single instructions and
 /// its vector code three-operand. Rust never contracts `a * b + c` and
 /// every other operation is IEEE or the same libm call, so the results
-/// are bit for bit those of [`solve_portable`] (`tests/properties.rs`).
+/// are bit for bit those of [`solve_portable`] (`tests/random_families.rs`).
 ///
 /// # Safety
 /// The CPU must support AVX2 and FMA.
