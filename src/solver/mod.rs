@@ -308,8 +308,8 @@ pub fn solve<const N: usize>(
     solve_portable(w0, z0, rbar)
 }
 
-/// Whether this CPU has AVX2 and FMA (std caches the detection: one
-/// atomic load).
+/// Whether this CPU has AVX2 and FMA (std caches the detection: an
+/// atomic load per feature).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn avx2_fma() -> bool {
