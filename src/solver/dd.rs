@@ -1,12 +1,17 @@
 //! Double-double arithmetic: a value `hi + lo` with `|lo| <= ulp(hi) / 2`
 //! (about 106 bits), from error-free transformations (Knuth's two-sum and
-//! the fused multiply-add two-product; Dekker 1971, Hida, Li and Bailey's
-//! QD library for the algorithms of `exp` and `ln`).
+//! the fused multiply-add two-product; Dekker 1971, and Hida, Li and
+//! Bailey's QD library for `ln` by one Newton step from the f64 logarithm).
+//! `exp` reduces its argument by a table of `e^(j/256)`, as Tang's
+//! table-driven method does, so that a short series finishes it: the
+//! solver's double-double finish spends most of its time in `ln`, and this
+//! made it a third faster than QD's reduction by squaring.
 //!
 //! The solver uses it only where f64 cancels what the answer depends on: the
 //! colinear radicand next to the switching curve ([`super::one_d`]) and the
 //! state equations next to the switching surface ([`super::precise`]).
 
+use super::table::{pairs_of, Aligned};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// A double-double number.
@@ -102,23 +107,28 @@ impl Dd {
         Dd::fast(r, residual.hi / (2.0 * r))
     }
 
-    /// `e^self` (finite `hi` below 709): `2^k e^r`, `|r| <= ln 2 / 2`, with
-    /// `e^r` from a Taylor series at `r / 1024` squared back ten times.
+    /// `e^self` (finite `hi` below 709): `2^k e^(j/256) e^r` with
+    /// `|r| <= 1/512`, `e^(j/256)` from [`EXP_TABLE`] and `e^r - 1` from
+    /// its Taylor series through `r^9` (the next term is below `3e-34`),
+    /// the terms from `r^6` on in f64 (they are below `1e-19`).
     pub fn exp(self) -> Dd {
         let k = (self.hi / LN_2.hi).round();
-        let r = (self - LN_2.scale(k)).scale(1.0 / 1024.0);
-        // expm1(r) for |r| < 3.4e-4: the terms fall below 1e-33 by r^9 / 9!.
-        let mut term = r;
-        let mut sum = r;
-        for n in 2..=9 {
-            term = term * r / Dd::from(n as f64);
-            sum = sum + term;
-        }
-        // expm1(2 r) = expm1(r) (2 + expm1(r)).
-        for _ in 0..10 {
-            sum = sum * (sum + Dd::from(2.0));
-        }
-        let e = sum + Dd::ONE;
+        let r = self - LN_2.scale(k);
+        // |r| <= ln 2 / 2, so |j| <= EXP_HALF.
+        let j = (r.hi * EXP_STEPS).round();
+        let r = r - Dd::from(j / EXP_STEPS);
+        let x = r.hi;
+        let tail = C6[0] + x * (C6[1] + x * (C6[2] + x * C6[3]));
+        let mut p = r.scale(tail) + EXP_C[2]; // 1/120 + r (1/720 + ...)
+        p = p * r + EXP_C[1];
+        p = p * r + EXP_C[0];
+        p = p * r + Dd::from(0.5);
+        p = p * r + Dd::ONE;
+        let e_r = p * r + Dd::ONE;
+        // The clamp only keeps a non-finite argument in bounds.
+        let at = (j as isize + EXP_HALF as isize).clamp(0, 2 * EXP_HALF as isize) as usize;
+        let t = EXP_TABLE[at];
+        let e = e_r * Dd { hi: t[0], lo: t[1] };
         let two_k = 2f64.powi(k as i32);
         Dd {
             hi: e.hi * two_k,
@@ -136,6 +146,45 @@ impl Dd {
         y + e - Dd::from(0.5 * e.hi * e.hi)
     }
 }
+
+/// Steps of [`EXP_TABLE`] per unit of the argument.
+const EXP_STEPS: f64 = 256.0;
+
+/// [`EXP_TABLE`] covers `j = -EXP_HALF ..= EXP_HALF`: `|j| <= 256 ln 2 / 2`
+/// rounded, plus one.
+const EXP_HALF: usize = 89;
+
+const EXP_BYTES: &Aligned<[u8]> = &Aligned(*include_bytes!("exp_table.bin"));
+
+/// `e^(j/256)` for `j = -EXP_HALF ..= EXP_HALF` as `(hi, lo)` pairs, then
+/// `1/6`, `1/24` and `1/120` ([`EXP_C`]): from [`build::exp_table`]
+/// (Taylor series in double-double), compiled in (`exp_table.bin`);
+/// `embedded_exp_table_is_the_builders_output` rebuilds it and compares
+/// bit for bit (`TANGENT_REGENERATE_TABLES=1` rewrites the file).
+static EXP_TABLE: &[[f64; 2]] = pairs_of(EXP_BYTES);
+
+/// `1/6`, `1/24`, `1/120` in double-double (the pairs after the table).
+static EXP_C: [Dd; 3] = {
+    let t = pairs_of(EXP_BYTES);
+    let n = 2 * EXP_HALF + 1;
+    [
+        Dd {
+            hi: t[n][0],
+            lo: t[n][1],
+        },
+        Dd {
+            hi: t[n + 1][0],
+            lo: t[n + 1][1],
+        },
+        Dd {
+            hi: t[n + 2][0],
+            lo: t[n + 2][1],
+        },
+    ]
+};
+
+/// `1/6!` .. `1/9!` in f64: the terms of `e^r - 1` from `r^6` on.
+const C6: [f64; 4] = [1.0 / 720.0, 1.0 / 5040.0, 1.0 / 40320.0, 1.0 / 362880.0];
 
 /// Dekker's split of `x` into two halves of 26 bits each, `x = hi + lo`.
 #[cfg(not(target_feature = "fma"))]
@@ -207,8 +256,98 @@ impl Div for Dd {
 }
 
 #[cfg(test)]
+pub(crate) mod build {
+    //! The builder of [`super::EXP_TABLE`].
+    use super::*;
+
+    /// `e^x` by its Taylor series summed in double-double (for `|x| < 1`,
+    /// where 40 terms reach far below the last bit).
+    pub(crate) fn exp_series(x: Dd) -> Dd {
+        let (mut term, mut sum) = (Dd::ONE, Dd::ONE);
+        for n in 1..=40 {
+            term = term * x / Dd::from(n as f64);
+            sum = sum + term;
+        }
+        sum
+    }
+
+    /// The table's pairs: `e^(j/256)` for `j = -EXP_HALF ..= EXP_HALF`, then
+    /// `1/6`, `1/24`, `1/120`. Double-double arithmetic only (no libm), so
+    /// the same bits on every platform.
+    pub(crate) fn exp_table() -> Vec<[f64; 2]> {
+        let h = EXP_HALF as i32;
+        (-h..=h)
+            .map(|j| exp_series(Dd::from(j as f64 / EXP_STEPS)))
+            .chain([6.0, 24.0, 120.0].map(|n| Dd::ONE / Dd::from(n)))
+            .map(|d| [d.hi, d.lo])
+            .collect()
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn embedded_exp_table_is_the_builders_output() {
+        let built = build::exp_table();
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/solver/exp_table.bin");
+        if std::env::var_os("TANGENT_REGENERATE_TABLES").is_some() {
+            let bytes: Vec<u8> = built
+                .iter()
+                .flat_map(|p| p.iter().flat_map(|x| x.to_le_bytes()))
+                .collect();
+            std::fs::write(&path, bytes).expect("write the exp table");
+            return;
+        }
+        assert_eq!(EXP_TABLE.len(), 2 * EXP_HALF + 4);
+        let same = EXP_TABLE
+            .iter()
+            .zip(&built)
+            .all(|(e, b)| e[0].to_bits() == b[0].to_bits() && e[1].to_bits() == b[1].to_bits());
+        assert!(
+            same,
+            "src/solver/exp_table.bin is stale: rebuild with TANGENT_REGENERATE_TABLES=1"
+        );
+    }
+
+    /// The table's exp against the plain series, over the table's whole
+    /// span and beyond, and through `e^a e^b = e^(a + b)` where the series
+    /// would need too many terms.
+    #[test]
+    fn exp_matches_the_series_and_its_identity() {
+        let mut g = crate::rng::SplitMix64::new(17);
+        let mut worst: f64 = 0.0;
+        for _ in 0..20_000 {
+            let x = Dd::from(g.uniform(-0.99, 0.99)) + Dd::from(g.uniform(-1e-17, 1e-17));
+            let (e, s) = (x.exp(), build::exp_series(x));
+            worst = worst.max(rel(e, s.hi, s.lo));
+        }
+        // Both sides round: the series about 40 times, exp a dozen (the
+        // previous exp, by squaring, read 8.1e-32 here).
+        assert!(
+            worst < 2e-31,
+            "worst relative error against the series {worst:e}"
+        );
+        for _ in 0..2_000 {
+            let (a, b) = (g.uniform(-300.0, 300.0), g.uniform(-300.0, 300.0));
+            let (ab, prod) = (
+                (Dd::from(a) + Dd::from(b)).exp(),
+                Dd::from(a).exp() * Dd::from(b).exp(),
+            );
+            // Each side carries its argument's reduction error, ~1e-32 |x|.
+            assert!(
+                rel(ab, prod.hi, prod.lo) < 2e-29,
+                "e^{a} e^{b}: {ab:?} {prod:?}"
+            );
+        }
+        // The constants are what they are named.
+        for (c, n) in EXP_C.iter().zip([6.0, 24.0, 120.0]) {
+            let one = *c * Dd::from(n);
+            assert!(rel(one, 1.0, 0.0) < 1e-32, "1/{n}: {c:?}");
+        }
+    }
 
     /// The error of `x` against `(hi, lo)`, relative to `|hi|`.
     fn rel(x: Dd, hi: f64, lo: f64) -> f64 {
