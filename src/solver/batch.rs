@@ -67,8 +67,8 @@ pub fn solve_batch_into<const N: usize>(
     // SAFETY: the chunks of `slots` and of `problems` pair up one to one
     // and have equal lengths, and `solve_run` writes every slot of its
     // chunk, so the first `problems.len()` elements are initialised. (A
-    // panic would leave `out` empty: the results are `Copy`, so nothing
-    // would leak but memory.)
+    // panic would leave `out` empty and the results written so far
+    // leaked, never dropped twice or read uninitialised.)
     unsafe { out.set_len(problems.len()) };
 }
 
