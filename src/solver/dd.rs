@@ -5,7 +5,8 @@
 //! `exp` reduces its argument by a table of `e^(j/256)`, as Tang's
 //! table-driven method does, so that a short series finishes it: the
 //! solver's double-double finish spends most of its time in `ln`, and this
-//! made it a third faster than QD's reduction by squaring.
+//! made the switching-surface solves 28% faster than QD's reduction by
+//! squaring did.
 //!
 //! The solver uses it only where f64 cancels what the answer depends on: the
 //! colinear radicand next to the switching curve ([`super::one_d`]) and the
@@ -164,24 +165,13 @@ const EXP_BYTES: &Aligned<[u8]> = &Aligned(*include_bytes!("exp_table.bin"));
 static EXP_TABLE: &[[f64; 2]] = pairs_of(EXP_BYTES);
 
 /// `1/6`, `1/24`, `1/120` in double-double (the pairs after the table).
-static EXP_C: [Dd; 3] = {
-    let t = pairs_of(EXP_BYTES);
-    let n = 2 * EXP_HALF + 1;
-    [
-        Dd {
-            hi: t[n][0],
-            lo: t[n][1],
-        },
-        Dd {
-            hi: t[n + 1][0],
-            lo: t[n + 1][1],
-        },
-        Dd {
-            hi: t[n + 2][0],
-            lo: t[n + 2][1],
-        },
-    ]
-};
+static EXP_C: [Dd; 3] = [exp_pair(0), exp_pair(1), exp_pair(2)];
+
+/// The `k`-th pair after the table of `e^(j/256)`, as a double-double.
+const fn exp_pair(k: usize) -> Dd {
+    let t = pairs_of(EXP_BYTES)[2 * EXP_HALF + 1 + k];
+    Dd { hi: t[0], lo: t[1] }
+}
 
 /// `1/6!` .. `1/9!` in f64: the terms of `e^r - 1` from `r^6` on.
 const C6: [f64; 4] = [1.0 / 720.0, 1.0 / 5040.0, 1.0 / 40320.0, 1.0 / 362880.0];
@@ -294,11 +284,8 @@ mod tests {
         let path =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/solver/exp_table.bin");
         if std::env::var_os("TANGENT_REGENERATE_TABLES").is_some() {
-            let bytes: Vec<u8> = built
-                .iter()
-                .flat_map(|p| p.iter().flat_map(|x| x.to_le_bytes()))
-                .collect();
-            std::fs::write(&path, bytes).expect("write the exp table");
+            std::fs::write(&path, crate::solver::table::bytes_of(&built))
+                .expect("write the exp table");
             return;
         }
         assert_eq!(EXP_TABLE.len(), 2 * EXP_HALF + 4);

@@ -448,10 +448,7 @@ mod tests {
         );
         let path =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/solver/start_fit.bin");
-        let bytes: Vec<u8> = built
-            .iter()
-            .flat_map(|p| p.iter().flat_map(|x| x.to_le_bytes()))
-            .collect();
+        let bytes = crate::solver::table::bytes_of(&built);
         if std::env::var_os("TANGENT_REGENERATE_TABLES").is_some() {
             std::fs::write(&path, bytes).expect("write the fit");
             return;

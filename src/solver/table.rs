@@ -63,6 +63,16 @@ pub(crate) const fn pairs_of(bytes: &'static Aligned<[u8]>) -> &'static [[f64; 2
     unsafe { std::slice::from_raw_parts(b.as_ptr().cast::<[f64; 2]>(), b.len() / 16) }
 }
 
+/// The file bytes of `pairs` (little-endian `f64`s), which [`pairs_of`]
+/// reads back: what the builders' tests write and compare.
+#[cfg(test)]
+pub(crate) fn bytes_of(pairs: &[[f64; 2]]) -> Vec<u8> {
+    pairs
+        .iter()
+        .flat_map(|p| p.iter().flat_map(|x| x.to_le_bytes()))
+        .collect()
+}
+
 /// The tabulated inverse map.
 pub(crate) struct Table<S> {
     /// `node[i * N_THETA + j] = (xi, eta)` at `rho_i`, `theta_j`.
@@ -563,13 +573,6 @@ mod tests {
         );
     }
 
-    fn to_bytes(pairs: &[[f64; 2]]) -> Vec<u8> {
-        pairs
-            .iter()
-            .flat_map(|p| p.iter().flat_map(|x| x.to_le_bytes()))
-            .collect()
-    }
-
     /// Shape residual of a start for `g`.
     fn miss(node: [f64; 2], g: Complex<f64>) -> f64 {
         let r = (eval(Shape {
@@ -655,12 +658,12 @@ mod tests {
         ] {
             let path = dir.join(name);
             if regenerate {
-                std::fs::write(&path, to_bytes(built)).expect("write the table");
+                std::fs::write(&path, bytes_of(built)).expect("write the table");
                 continue;
             }
             if off > 0 {
                 let new = path.with_extension("bin.new");
-                std::fs::write(&new, to_bytes(built)).expect("write the fresh table");
+                std::fs::write(&new, bytes_of(built)).expect("write the fresh table");
                 panic!(
                     "{name}: {off} nodes differ from the builder's output; fresh copy in {new:?}"
                 );
