@@ -21,7 +21,7 @@ pub(crate) struct Scale {
 /// `floor(log2 |x|)` for finite nonzero `x` (subnormals included): the
 /// biased exponent field, or for subnormals the position of the top bit.
 #[inline]
-fn exponent(x: f64) -> i32 {
+pub(crate) fn exponent(x: f64) -> i32 {
     let bits = x.to_bits() & !(1u64 << 63);
     let field = (bits >> 52) as i32;
     if field > 0 {
@@ -47,6 +47,15 @@ pub(crate) fn ldexp(mut x: f64, mut n: i32) -> f64 {
         n -= step;
     }
     x
+}
+
+/// Whether `x` is well inside the normal range (between `1e-290` and
+/// `1e290`), where products and quotients of a few such factors neither
+/// overflow nor underflow.
+#[inline]
+pub(crate) fn well_inside(x: f64) -> bool {
+    const LIMIT: f64 = 1e290;
+    x < LIMIT && x > 1.0 / LIMIT
 }
 
 impl Scale {

@@ -156,6 +156,17 @@ pub const CLAIMED_TIME_ROUNDING: f64 = 64.0 * f64::EPSILON;
 /// zero is at rounding level and its turn is pi within rounding).
 pub const COLINEAR_ANGLE: f64 = 1e-10;
 
+/// Contract checked by [`crate::verify::law::certify`]: the position across
+/// the line of `z0`, relative to the move's length scale `|w0| +
+/// |z0|^2 / rbar`, below which the data is treated as colinear by the
+/// `turn` check. A tiny offset `d` beside a fast velocity is stopped and
+/// brought back with a turn of `pi` less about `0.015 d` (measured from
+/// 1e-4 to 1e-12), which rounds to `pi` below `d` of about 1e-14. A law
+/// that ignores the offset misses the goal by about `d / 6` of `rbar T^2`,
+/// within the end-state tolerance ([`STATE_RESIDUAL`]) at this ratio, so
+/// treating such data as colinear accepts nothing that check would not.
+pub const NEGLIGIBLE_OFFSET: f64 = 1e-12;
+
 // ---- Robot model ([`crate::robot::ur`], [`crate::robot::workspace`]) ----
 
 /// Agreement required between the chain and the DH model (m and rotation

@@ -152,3 +152,163 @@ fn one_d_time_is_forward_accurate_at_the_switching_curve() {
     println!("1-D at the switching curve: worst relative T error {worst:e}");
     assert!(worst <= 4.0 * f64::EPSILON, "{worst:e}");
 }
+
+/// Data at the edges of the f64 range, found by feeding the solver random
+/// bit patterns and extreme magnitudes; each failed `verify` before its
+/// fix. Every one verifies (the trajectory starts at the data, follows the
+/// law, and the certificate holds), and where `w0` is negligible beside the
+/// velocity, `T` is the closed form `(1 + sqrt 2) |z0| / rbar`.
+#[test]
+fn edges_of_the_range_verify() {
+    type Case = ([f64; 3], [f64; 3], f64, &'static str, bool);
+    let cases: [Case; 9] = [
+        (
+            [
+                -1.7293472060690475e308,
+                -2.0697826515441946,
+                -6.273709312201229e307,
+            ],
+            [-1.6372551001948675e-308, 4.668628709372021, 0.0],
+            6.638691596096621,
+            "|w0| above f64::MAX: the plane coordinates overflowed",
+            false,
+        ),
+        (
+            [0.0, 1.0536164883811878, -1.5061924628137332e-276],
+            [
+                -1.4499304589218902e308,
+                3.20284169772137,
+                -4.114076144503298,
+            ],
+            6.886960957090972e307,
+            "rbar T above f64::MAX: the state was NaN everywhere",
+            true,
+        ),
+        (
+            [1.710143729736171e-187, 0.0, -6.929442394889078],
+            [
+                1.72372849096858e-308,
+                -1.940890146504783,
+                -8.72156422736715e-34,
+            ],
+            8.020090477061595e-102,
+            "an offset 1e-101 of the move beside the velocity: turn pi in f64",
+            true,
+        ),
+        (
+            [0.0, 9.504571173714684, 0.0],
+            [
+                -2.1859514712557977e-308,
+                -4.462886161431547e39,
+                -8.90210321409028e-24,
+            ],
+            3.7235984444877296e-180,
+            "|w0|^2 underflowed in scaled units: the bang-bang law mirrored",
+            true,
+        ),
+        (
+            [-8.300095916361334, -7.950461829435533e-309, 0.0],
+            [
+                6.634403357955822e-36,
+                -1.039347455459338e-308,
+                1.321239659376919e-308,
+            ],
+            4.646302846662949e-305,
+            "|w0|^2 underflowed in scaled units, the other sense",
+            true,
+        ),
+        (
+            [
+                -5.694539540442694,
+                1.1352920160880653e53,
+                -6.615587269047742,
+            ],
+            [0.0, 8.46940450738407, 0.0],
+            3.77179461395397e-273,
+            "T^2 above f64::MAX in the bang-bang state",
+            false,
+        ),
+        (
+            [0.0, 1.870064292660342e-308, 0.0],
+            [
+                -1.1581046444410514,
+                -3.6858750908271064e16,
+                -4.011956737827431e-276,
+            ],
+            1.5484461432303454e308,
+            "T^2 below the normal range in the bang-bang state",
+            true,
+        ),
+        (
+            [0.0, -1.8095277149523875e-308, -5.63380002017213e-309],
+            [
+                -1.5823346487502486e-308,
+                1.6794621624742232e-75,
+                -862443.5754045275,
+            ],
+            2.522924586230582,
+            "subnormal w0: the certificate's unit vector was not one",
+            true,
+        ),
+        (
+            [0.0, -6.1198374427420665, -4.791173848767427],
+            [
+                1.7405425720887766e-284,
+                -9.23059175891664e-310,
+                1.345825762118653e-308,
+            ],
+            6.68593781352e-313,
+            "subnormal rbar: the acceleration's components are rounded to 2^-1074",
+            false,
+        ),
+    ];
+    for (w0, z0, rbar, what, negligible_w0) in cases {
+        let (w0, z0) = (Vector3::from(w0), Vector3::from(z0));
+        let sol = solve(&w0, &z0, rbar).unwrap_or_else(|e| panic!("{what}: {e}"));
+        let v = tangent::verify::verify(&sol);
+        assert!(v.check().is_ok(), "{what}: {:?}, {v:?}", v.check());
+        if negligible_w0 {
+            // |z0| by its largest component: its square may leave f64.
+            let m = z0.amax();
+            let expected = (1.0 + 2f64.sqrt()) * ((z0 / m).norm() * (m / rbar));
+            let off = (sol.t_final() - expected).abs() / expected;
+            assert!(
+                off < 4.0 * f64::EPSILON,
+                "{what}: T {} against {expected}",
+                sol.t_final()
+            );
+        }
+    }
+}
+
+/// Where the move's positions themselves exceed f64 (`|z0|^2 / rbar` near
+/// 1e394 here), `T` and the law are still certified, but the closed-form
+/// state, whose rounding is relative to `rbar T^2`, cannot be represented:
+/// it is not finite there, and `verify` says so.
+#[test]
+fn a_motion_beyond_f64_is_certified_but_not_representable() {
+    let w0 = Vector3::new(9.06759562461762, -2.8530874205344523e156, 0.0);
+    let z0 = Vector3::new(
+        7.613932396558705e113,
+        -7.837462866165216,
+        1.1419563798830517,
+    );
+    let rbar = 1.8633062954164057e-167;
+    let sol = solve(&w0, &z0, rbar).unwrap();
+    let (a, b) = sol.law_coefficients();
+    let claim = tangent::verify::law::Claim {
+        w0: w0.as_slice(),
+        z0: z0.as_slice(),
+        rbar,
+        t_final: sol.t_final(),
+        a: a.as_slice(),
+        b: b.as_slice(),
+    };
+    assert!(tangent::verify::law::certify(&claim).unwrap().ok());
+    let half = sol.state(0.5 * sol.t_final());
+    assert!(half.position.iter().any(|x| !x.is_finite()));
+    assert_eq!(
+        tangent::verify::verify(&sol).check(),
+        Err(tangent::verify::Violation::Start)
+    );
+}

@@ -215,3 +215,33 @@ fn verify_rejects_the_mutated_solutions() {
         }
     }
 }
+
+/// A small offset `d` beside a unit velocity: the optimal turn is `pi`
+/// less about `0.015 d`, which rounds to `pi` below `d` of about 1e-14; such
+/// solutions verify down to `d = 1e-300`. The colinear law that ignores
+/// the offset is rejected at `d = 1e-6` (it misses the goal by about `d /
+/// 6` of `rbar T^2`).
+#[test]
+fn a_tiny_offset_beside_the_velocity_verifies_and_the_colinear_law_does_not() {
+    let z0 = Vector3::new(0.0, 1.0, 0.0);
+    for k in (13..=300).step_by(7) {
+        let w0 = Vector3::new(10f64.powi(-k), 0.0, 0.0);
+        let sol = solve(&w0, &z0, 1.0).unwrap();
+        let v = tangent::verify::verify(&sol);
+        assert!(v.check().is_ok(), "d = 1e-{k}: {:?}", v.check());
+    }
+    let colinear = solve(&Vector3::zeros(), &z0, 1.0).unwrap();
+    let (a, b) = colinear.law_coefficients();
+    let w0 = Vector3::new(1e-6, 0.0, 0.0);
+    let claim = Claim {
+        w0: w0.as_slice(),
+        z0: z0.as_slice(),
+        rbar: 1.0,
+        t_final: colinear.t_final(),
+        a: a.as_slice(),
+        b: b.as_slice(),
+    };
+    let c = certify(&claim).unwrap();
+    assert!(!c.ok(), "{c:?}");
+    assert!(!c.get("end_state").unwrap().ok, "{c:?}");
+}

@@ -21,7 +21,7 @@ pub(crate) mod table;
 
 use crate::error::{InputError, SolveError};
 use crate::plane::{reduce, Plane, Span};
-use crate::scale::Scale;
+use crate::scale::{self, Scale};
 use crate::tolerances;
 pub use batch::{solve_batch, solve_batch_into, Problem, BATCH_TASK};
 use integrals::Line;
@@ -173,29 +173,52 @@ impl<const N: usize> Solution<N> {
     /// The closed-form state at time `t` (clamped to `[0, T]`): position
     /// relative to the goal, velocity and acceleration. No integration: the
     /// state is the integral of the law from `t` to `T` backwards from rest
-    /// at the goal, in closed form.
+    /// at the goal, in closed form, so its rounding is relative to the
+    /// move's scales `rbar T^2` and `rbar T`. It is finite wherever the
+    /// position and velocity are representable, even where those scales or
+    /// the plane coordinates (`|w0|`, `|z0|`) are not.
     pub fn state(&self, t: f64) -> State<N> {
         let tf = self.law.t_final;
         let t = t.clamp(0.0, tf);
         let s = tf - t; // time to go
-        let (w, z) = self.planar_state(s);
+        let rbar = self.law.rbar;
+        let (k, kt) = (rbar * tf, rbar * tf * tf);
+        // Where rbar, T^2, rbar T and rbar T^2 are all well inside the
+        // normal range, the state is evaluated as it is.
+        let plain = [rbar, tf * tf, k, kt].into_iter().all(scale::well_inside);
+        let (position, velocity) = if tf == 0.0 || plain {
+            let (w, z) = self.planar_state(s, rbar, tf, 0);
+            (self.plane.lift(&w), self.plane.lift(&z))
+        } else {
+            // Evaluated with rbar and T in [1, 2) (exact powers of two, by
+            // which the state scales linearly) and scaled back after the
+            // lift, so that no intermediate overflows or underflows.
+            let (b, e) = (scale::exponent(rbar), scale::exponent(tf));
+            let (rs, ts) = (scale::ldexp(rbar, -b), scale::ldexp(tf, -e));
+            let (w, z) = self.planar_state(scale::ldexp(s, -e), rs, ts, e);
+            let back = |v: SVector<f64, N>, n: i32| v.map(|x| scale::ldexp(x, n));
+            (
+                back(self.plane.lift(&w), b + 2 * e),
+                back(self.plane.lift(&z), b + e),
+            )
+        };
         State {
             t,
-            position: self.plane.lift(&w),
-            velocity: self.plane.lift(&z),
+            position,
+            velocity,
             acceleration: self.acceleration(t),
         }
     }
 
-    /// Planar position and velocity with `s` seconds to go.
-    pub(crate) fn planar_state(&self, s: f64) -> (Vector2<f64>, Vector2<f64>) {
-        let rbar = self.law.rbar;
-        let tf = self.law.t_final;
+    /// Planar position and velocity with `s` seconds to go, for the bound
+    /// `rbar` and the time `tf` given, and the bang-bang switch time
+    /// divided by `2^e` (the solution's own with `e = 0`).
+    fn planar_state(&self, s: f64, rbar: f64, tf: f64, e: i32) -> (Vector2<f64>, Vector2<f64>) {
         let (we, ze) = match self.case {
             Case::Rest => ([0.0; 2], [0.0; 2]),
             Case::BangBang(b) => {
                 // In the e frame: u = +1 for the last s1 seconds, -1 before.
-                let s1 = b.s1;
+                let s1 = scale::ldexp(b.s1, -e);
                 if s <= s1 {
                     ([0.5 * rbar * s * s, 0.0], [-rbar * s, 0.0])
                 } else {

@@ -70,6 +70,12 @@ fn finish(v: f64, m: f64, q: f64, rbar: f64) -> BangBang {
     }
 }
 
+/// Largest component of `w0` (scaled units) below which
+/// [`solve_colinear`] lifts it by a power of two before squaring it
+/// (`2^-400`: squares and their double-double low parts stay normal above
+/// it).
+const NEGLIGIBLE_POSITION: f64 = f64::from_bits((1023 - 400) << 52);
+
 /// The colinear problem from the data's vectors (`z0` along `w0`), along
 /// the line of `w0`: `x = |w0|`, `v = (w0 . z0) / |w0|` (along `z0`, with
 /// `v = |z0|`, when `w0 = 0`).
@@ -79,6 +85,18 @@ fn finish(v: f64, m: f64, q: f64, rbar: f64) -> BangBang {
 /// as `(D^2 + 2 m rbar S^(3/2)) / (2 S)`, `D = w0 . z0`, `S = |w0|^2`, so `T`
 /// keeps full relative accuracy for the data as given.
 pub fn solve_colinear(w0: &[f64], z0: &[f64], rbar: f64) -> BangBang {
+    let top = w0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if top > 0.0 && top < NEGLIGIBLE_POSITION {
+        // A position this far below the move's scale (the caller scales it
+        // near 1) would square to zero or lose digits to underflow, and the
+        // line's sense, along w0, with it. Lifted by an exact power of two
+        // first; beside a velocity near 1 there is no radicand to cancel.
+        let k = -crate::scale::exponent(top);
+        let lifted: Vec<f64> = w0.iter().map(|&x| crate::scale::ldexp(x, k)).collect();
+        let norm = Dd::dot(&lifted, &lifted).sqrt().value();
+        let v = Dd::dot(&lifted, z0).value() / norm;
+        return solve_bound(crate::scale::ldexp(norm, -k), v, rbar);
+    }
     let dot = Dd::dot(w0, z0);
     let sq = Dd::dot(w0, w0);
     if sq.hi == 0.0 {

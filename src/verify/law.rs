@@ -29,7 +29,9 @@
 //!   belong to a `T` off by the square root of the end-state tolerance;
 //!   these bounds pin `T` there.
 //! * **`turn`**: for data that is not colinear (`z0` more than
-//!   [`COLINEAR_ANGLE`] off the line of `w0`) the line `a + b t` must not
+//!   [`COLINEAR_ANGLE`] off the line of `w0`, and `w0` more than
+//!   [`NEGLIGIBLE_OFFSET`](crate::tolerances::NEGLIGIBLE_OFFSET) of the
+//!   move's length off the line of `z0`) the line `a + b t` must not
 //!   pass through zero on `[0, T]` (the control turns by less than 180
 //!   degrees, strictly); a bang-bang law is optimal only for colinear data.
 //!
@@ -49,7 +51,7 @@
 
 use super::quadrature::integrate;
 use crate::error::InputError;
-use crate::scale::Scale;
+use crate::scale::{exponent, ldexp, Scale};
 use crate::solver::one_d;
 use crate::tolerances;
 use nalgebra::Vector2;
@@ -153,12 +155,19 @@ fn norm(x: &[f64]) -> f64 {
 /// Re-exported from [`crate::tolerances`].
 pub use crate::tolerances::COLINEAR_ANGLE;
 
-/// The data in plane coordinates of its own (Gram-Schmidt on `w0`, `z0`).
+/// The data in plane coordinates of its own (Gram-Schmidt on `w0`, `z0`),
+/// and whether the `turn` check applies to it (neither colinear nor a
+/// negligible offset beside the velocity).
 fn planar(w0: &[f64], z0: &[f64]) -> (Vector2<f64>, Vector2<f64>, bool) {
     let nw = norm(w0);
     let nz = norm(z0);
     let e1: Vec<f64> = if nw > 0.0 {
-        w0.iter().map(|v| v / nw).collect()
+        // Lifted by an exact power of two first: a subnormal w0 divided by
+        // its own norm is no unit vector.
+        let top = w0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let lifted: Vec<f64> = w0.iter().map(|&x| ldexp(x, -exponent(top))).collect();
+        let n = norm(&lifted);
+        lifted.iter().map(|v| v / n).collect()
     } else if nz > 0.0 {
         z0.iter().map(|v| v / nz).collect()
     } else {
@@ -176,7 +185,12 @@ fn planar(w0: &[f64], z0: &[f64]) -> (Vector2<f64>, Vector2<f64>, bool) {
     let colinear = !(nc > COLINEAR_ANGLE * (nz + nw.sqrt()));
     let w = Vector2::new(dot(w0, &e1), 0.0);
     let z = Vector2::new(along, if colinear { 0.0 } else { nc });
-    (w, z, !colinear)
+    // The other way round: an offset across the line of z0 that is
+    // negligible beside the move's length |w0| + |z0|^2 turns the law by pi
+    // within rounding as well. The data is kept as it is for the bounds.
+    let offset = nc * nw / nz.max(f64::MIN_POSITIVE);
+    let negligible = !(offset > tolerances::NEGLIGIBLE_OFFSET * (nw + nz * nz));
+    (w, z, !(colinear || negligible))
 }
 
 /// Absolute rounding error (s) of a time `v + 2 sqrt(q)` (scaled problem)

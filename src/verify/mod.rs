@@ -28,7 +28,7 @@
 pub mod law;
 pub mod quadrature;
 
-use crate::scale::Scale;
+use crate::scale::{exponent, ldexp, well_inside, Scale};
 use crate::solver::{Case, Solution};
 use crate::tolerances;
 use nalgebra::SVector;
@@ -127,16 +127,15 @@ impl Verification {
 pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
     let law = sol.law;
     let (tf, rbar) = (law.t_final, law.rbar);
-    let w = sol.plane.project(&sol.w0);
-    let z = sol.plane.project(&sol.z0);
     let bang_bang = matches!(sol.case, Case::BangBang(_));
     let switching_distance = if matches!(sol.case, Case::Planar { .. }) {
         // J = z conj(w) / |w|^(3/2) in the problem scaled to rbar = 1, in
-        // units where the time scale is near 1.
-        let scale = Scale::of(w.amax(), z.amax(), rbar);
+        // units where the time scale is near 1 (projected after scaling:
+        // |w0| itself may overflow).
+        let scale = Scale::of(sol.w0.amax(), sol.z0.amax(), rbar);
         let rs = scale.bound(rbar);
-        let ws = w.map(|x| scale.position(x) / rs);
-        let zs = z.map(|x| scale.velocity(x) / rs);
+        let ws = sol.plane.project(&sol.w0.map(|x| scale.position(x))) / rs;
+        let zs = sol.plane.project(&sol.z0.map(|x| scale.velocity(x))) / rs;
         let k = ws.norm().powf(1.5);
         let j = (zs.x * ws.x + zs.y * ws.y, zs.y * ws.x - zs.x * ws.y);
         ((j.0 / k + std::f64::consts::SQRT_2).powi(2) + (j.1 / k).powi(2)).sqrt()
@@ -175,28 +174,37 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
             switching_distance,
         };
     }
-    // Divided before the norm, and rbar T^2 as two factors: either may
-    // overflow where the measure does not.
-    let err = |dw: SVector<f64, N>, dz: SVector<f64, N>| {
-        (dw / (rbar * tf) / tf).norm() + (dz / (rbar * tf)).norm()
-    };
+    // Positions over rbar T^2 and velocities over rbar T, each vector
+    // divided before its norm; where rbar T or rbar T^2 is far from 1 the
+    // powers of two of rbar and T are taken out exactly first.
+    let (position, velocity) = relative_to_move(rbar, tf);
     let s0 = sol.state(0.0);
-    let start_error = err(s0.position - sol.w0, s0.velocity - sol.z0);
+    let start_error =
+        position(&(s0.position - sol.w0)).norm() + velocity(&(s0.velocity - sol.z0)).norm();
     let half = 0.5 * tf;
     let mid_error = match law::forward_state(&claim, half) {
         Some((fw, fz)) => {
             let s = sol.state(half);
-            let dw = s.position / (rbar * tf) / tf - SVector::<f64, N>::from_column_slice(&fw);
-            let dz = s.velocity / (rbar * tf) - SVector::<f64, N>::from_column_slice(&fz);
+            let dw = position(&s.position) - SVector::<f64, N>::from_column_slice(&fw);
+            let dz = velocity(&s.velocity) - SVector::<f64, N>::from_column_slice(&fz);
             dw.norm() + dz.norm()
         }
         None => f64::INFINITY,
     };
+    // A component below the normal range is a multiple of 2^-1074: for a
+    // subnormal rbar that rounding, up to sqrt(n) 2^-1075 / rbar of |r|, is
+    // the representation's, not the solver's, and is not counted.
+    let floor = (N as f64).sqrt() * f64::from_bits(1) / 2.0 / rbar;
     let control_norm_error = (0..65)
         .map(|k| {
             let t = tf * k as f64 / 65.0;
             // Divided first: |r| near the top of the range would overflow.
-            ((sol.acceleration(t) / rbar).norm() - 1.0).abs()
+            let off = ((sol.acceleration(t) / rbar).norm() - 1.0).abs();
+            if rbar < f64::MIN_POSITIVE {
+                (off - floor).max(0.0)
+            } else {
+                off
+            }
         })
         .fold(0.0, f64::max);
     Verification {
@@ -212,4 +220,30 @@ pub fn verify<const N: usize>(sol: &Solution<N>) -> Verification {
         bang_bang,
         switching_distance,
     }
+}
+
+/// The maps `w -> w / (rbar T^2)` and `z -> z / (rbar T)` (`T > 0`): plain
+/// divisions where both scales are well inside the normal range, else with
+/// the powers of two of `rbar` and `T` taken out exactly first, so that
+/// neither scale overflows or underflows.
+#[allow(clippy::type_complexity)]
+fn relative_to_move<const N: usize>(
+    rbar: f64,
+    tf: f64,
+) -> (
+    impl Fn(&SVector<f64, N>) -> SVector<f64, N>,
+    impl Fn(&SVector<f64, N>) -> SVector<f64, N>,
+) {
+    let k = rbar * tf;
+    let plain = well_inside(k) && well_inside(k * tf);
+    let (b, e) = if plain {
+        (0, 0)
+    } else {
+        (exponent(rbar), exponent(tf))
+    };
+    let (rs, ts) = (ldexp(rbar, -b), ldexp(tf, -e));
+    (
+        move |w: &SVector<f64, N>| w.map(|x| ldexp(x, -(b + 2 * e))) / (rs * ts) / ts,
+        move |z: &SVector<f64, N>| z.map(|x| ldexp(x, -(b + e))) / (rs * ts),
+    )
 }
