@@ -7,7 +7,7 @@
 
 mod common;
 use common::{d, D};
-use nalgebra::{SVector, Vector3};
+use nalgebra::{SVector, Vector2, Vector3};
 use tangent::rng::SplitMix64;
 
 /// The 1-D minimum time of the exact data's projection on the line of
@@ -234,4 +234,40 @@ fn next_to_the_switching_curve_the_minimum_time_is_forward_accurate() {
         "{n} cases on the switching curve: worst relative T error {worst:.1e} ({own} references from their own start); {agreed} checked in 448 bits, worst {worst_mp:.1e}; {unfollowed} not followed in 448 bits"
     );
     assert!(agreed >= 11 + 8, "{agreed} checked in 448 bits");
+}
+
+/// Exact 2-D data on the 1-D switching curve (`w0 = (0.4608, 0)`, `z0 =
+/// (-0.96, zp)`, `rbar = 1`) and 1 and 3 ulps of `w0` off it, with `zp`
+/// from 1e-17 to 1e-3 of `|z0|` at ten points a decade: all 705 verify.
+/// Next to the curve `T` passes through a transition where one ulp of the
+/// velocity along `w0` moves it by 3.5e-9 relative: both neighbours verify,
+/// with `T` that far apart (the README's known limit for 3-D data, whose
+/// reduction rounds that velocity).
+#[test]
+fn exact_planar_data_at_the_curve_verify_through_the_transition() {
+    let mut n = 0;
+    for k in -170..=-30 {
+        let zp = 0.96 * 10f64.powf(k as f64 / 10.0);
+        for off in [0i64, 1, -1, 3, -3] {
+            let wx = f64::from_bits((0.4608f64.to_bits() as i64 + off) as u64);
+            let sol =
+                tangent::solve(&Vector2::new(wx, 0.0), &Vector2::new(-0.96, zp), 1.0).unwrap();
+            let v = tangent::verify::verify(&sol);
+            assert!(v.check().is_ok(), "wx {wx:e} zp {zp:e}: {:?}", v.check());
+            n += 1;
+        }
+    }
+    assert_eq!(n, 705);
+    let (wx, zp) = (0.35693270817090456, 6.710069289186166e-13);
+    let z1 = -0.8449055665231523f64;
+    let times: Vec<f64> = [z1, f64::from_bits(z1.to_bits() + 1)]
+        .iter()
+        .map(|&z1| {
+            let sol = tangent::solve(&Vector2::new(wx, 0.0), &Vector2::new(z1, zp), 1.0).unwrap();
+            assert!(tangent::verify::verify(&sol).check().is_ok());
+            sol.t_final()
+        })
+        .collect();
+    let jump = (times[1] - times[0]) / times[0];
+    assert!(jump > 3.5e-9 && jump < 4.5e-9, "{times:?}: {jump:e}");
 }
