@@ -204,6 +204,16 @@ fn results_are_never_non_finite() {
     let r = records(&out);
     assert_eq!(code, 1);
     assert_eq!(r[0]["error"]["kind"], "non_finite_result");
+    // Positions up to 5e399: the trajectory cannot be sampled in f64.
+    let out = Command::new(bin())
+        .args(["trajectory", "--w0", "1,0", "--z0=0,1e200", "--rbar", "1"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not finite"));
+    // rbar T near f64::MAX but positions up to 2.8e307: sampled, every
+    // value finite (the state used to overflow in rbar T here).
     let out = Command::new(bin())
         .args([
             "trajectory",
@@ -215,9 +225,21 @@ fn results_are_never_non_finite() {
         ])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(out.stdout.is_empty());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not finite"));
+    assert_eq!(out.status.code(), Some(0));
+    let samples = records(&String::from_utf8_lossy(&out.stdout));
+    assert!(samples.len() > 2);
+    for s in &samples {
+        for key in ["position", "velocity", "acceleration"] {
+            assert!(
+                s[key]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .all(|x| x.as_f64().is_some_and(f64::is_finite)),
+                "{s}"
+            );
+        }
+    }
     let (code, out, _) = run(
         &["ik", "--robot", &urdf("ur5e")],
         br#"{"position":[1e154,1e154,0]}"#,
