@@ -49,6 +49,18 @@ pub(crate) fn ldexp(mut x: f64, mut n: i32) -> f64 {
     x
 }
 
+/// `v` times `2^k` with `k = -floor(log2 max |v_i|)`, so that its largest
+/// component is in `[1, 2)` (exact: only the exponents change), and `k`;
+/// `None` for `v = 0`. A subnormal vector has too few digits to be
+/// normalised or squared as it is.
+pub(crate) fn lifted(v: &[f64]) -> Option<(Vec<f64>, i32)> {
+    let top = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    (top > 0.0).then(|| {
+        let k = -exponent(top);
+        (v.iter().map(|&x| ldexp(x, k)).collect(), k)
+    })
+}
+
 /// Whether `x` is well inside the normal range (between `1e-290` and
 /// `1e290`), where products and quotients of a few such factors neither
 /// overflow nor underflow.

@@ -85,17 +85,16 @@ const NEGLIGIBLE_POSITION: f64 = f64::from_bits((1023 - 400) << 52);
 /// as `(D^2 + 2 m rbar S^(3/2)) / (2 S)`, `D = w0 . z0`, `S = |w0|^2`, so `T`
 /// keeps full relative accuracy for the data as given.
 pub fn solve_colinear(w0: &[f64], z0: &[f64], rbar: f64) -> BangBang {
-    let top = w0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    if top > 0.0 && top < NEGLIGIBLE_POSITION {
+    if w0.iter().all(|x| x.abs() < NEGLIGIBLE_POSITION) {
         // A position this far below the move's scale (the caller scales it
         // near 1) would square to zero or lose digits to underflow, and the
         // line's sense, along w0, with it. Lifted by an exact power of two
         // first; beside a velocity near 1 there is no radicand to cancel.
-        let k = -crate::scale::exponent(top);
-        let lifted: Vec<f64> = w0.iter().map(|&x| crate::scale::ldexp(x, k)).collect();
-        let norm = Dd::dot(&lifted, &lifted).sqrt().value();
-        let v = Dd::dot(&lifted, z0).value() / norm;
-        return solve_bound(crate::scale::ldexp(norm, -k), v, rbar);
+        if let Some((lifted, k)) = crate::scale::lifted(w0) {
+            let norm = Dd::dot(&lifted, &lifted).sqrt().value();
+            let v = Dd::dot(&lifted, z0).value() / norm;
+            return solve_bound(crate::scale::ldexp(norm, -k), v, rbar);
+        }
     }
     let dot = Dd::dot(w0, z0);
     let sq = Dd::dot(w0, w0);

@@ -51,7 +51,7 @@
 
 use super::quadrature::integrate;
 use crate::error::InputError;
-use crate::scale::{exponent, ldexp, Scale};
+use crate::scale::{lifted, Scale};
 use crate::solver::one_d;
 use crate::tolerances;
 use nalgebra::Vector2;
@@ -161,11 +161,9 @@ pub use crate::tolerances::COLINEAR_ANGLE;
 fn planar(w0: &[f64], z0: &[f64]) -> (Vector2<f64>, Vector2<f64>, bool) {
     let nw = norm(w0);
     let nz = norm(z0);
-    let e1: Vec<f64> = if nw > 0.0 {
-        // Lifted by an exact power of two first: a subnormal w0 divided by
-        // its own norm is no unit vector.
-        let top = w0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let lifted: Vec<f64> = w0.iter().map(|&x| ldexp(x, -exponent(top))).collect();
+    // w0 lifted by an exact power of two first: a subnormal w0 divided by
+    // its own norm is no unit vector.
+    let e1: Vec<f64> = if let Some((lifted, _)) = lifted(w0) {
         let n = norm(&lifted);
         lifted.iter().map(|v| v / n).collect()
     } else if nz > 0.0 {
