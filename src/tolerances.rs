@@ -160,9 +160,10 @@ pub const COLINEAR_ANGLE: f64 = 1e-10;
 /// the line of `z0`, relative to the move's length scale `|w0| +
 /// |z0|^2 / rbar`, below which the data is treated as colinear by the
 /// `turn` check. A tiny offset `d` beside a fast velocity is stopped and
-/// brought back with a turn of `pi` less about `0.015 d` (measured from
-/// 1e-4 to 1e-12), which rounds to `pi` below `d` of about 1e-14. A law
-/// that ignores the offset misses the goal by about `d / 6` of `rbar T^2`,
+/// brought back with a turn of `pi` less `0.014 d` to `0.043 d` (measured
+/// from `d = 1e-12` up to 1e-4), which rounds to `pi` below `d` of about
+/// 1e-14. A law that ignores the offset misses the goal by `d / 5.8` of
+/// `rbar T^2` (measured from 1e-12 to 1e-4),
 /// within the end-state tolerance ([`STATE_RESIDUAL`]) at this ratio, so
 /// treating such data as colinear accepts nothing that check would not.
 pub const NEGLIGIBLE_OFFSET: f64 = 1e-12;

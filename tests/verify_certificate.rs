@@ -217,10 +217,10 @@ fn verify_rejects_the_mutated_solutions() {
 }
 
 /// A small offset `d` beside a unit velocity: the optimal turn is `pi`
-/// less about `0.015 d`, which rounds to `pi` below `d` of about 1e-14; such
-/// solutions verify down to `d = 1e-300`. The colinear law that ignores
-/// the offset is rejected at `d = 1e-6` (it misses the goal by about `d /
-/// 6` of `rbar T^2`).
+/// less `0.014 d` to `0.043 d`, which rounds to `pi` below `d` of about
+/// 1e-14; such solutions verify down to `d = 1e-300`. The colinear law that
+/// ignores the offset is rejected at `d = 1e-6` (it misses the goal by `d /
+/// 5.8` of `rbar T^2`).
 #[test]
 fn a_tiny_offset_beside_the_velocity_verifies_and_the_colinear_law_does_not() {
     let z0 = Vector3::new(0.0, 1.0, 0.0);
