@@ -70,6 +70,17 @@ pub(crate) fn well_inside(x: f64) -> bool {
     x < LIMIT && x > 1.0 / LIMIT
 }
 
+/// Whether `rbar` is within `2^±400` and `t` within `2^±200` (both
+/// positive): then `rbar`, `t^2`, `rbar t` and `rbar t^2` are all within
+/// `2^±800`, far inside the normal range, and so are products of a few
+/// such factors with numbers of order one. Two integer comparisons on the
+/// exponent fields, so the usual case pays nothing for the test.
+#[inline]
+pub(crate) fn moderate(rbar: f64, t: f64) -> bool {
+    let field = |x: f64| (x.to_bits() >> 52) as u32; // sign bit 0 for x > 0
+    (field(rbar).wrapping_sub(1023 - 400) <= 800) & (field(t).wrapping_sub(1023 - 200) <= 400)
+}
+
 impl Scale {
     /// The scale of data whose largest position and velocity components
     /// are `w` and `z` (in absolute value) under the bound `rbar` (finite,
@@ -132,6 +143,33 @@ mod tests {
         assert_eq!(ldexp(1.0, -1074), f64::from_bits(1)); // the least subnormal
         assert_eq!(ldexp(1.0, 2000), f64::INFINITY);
         assert_eq!(ldexp(-7.25, 0), -7.25);
+    }
+
+    #[test]
+    fn moderate_bounds_and_times_keep_the_state_scales_inside() {
+        let two = |k: i32| 2f64.powi(k);
+        for (rbar, t, inside) in [
+            (1.0, 1.0, true),
+            (two(400), two(200), true),
+            (two(400) * 1.999, two(200) * 1.999, true),
+            (two(-401) * 1.999, 1.0, false),
+            (1.0, two(-201) * 1.999, false),
+            (two(-400), two(-200), true),
+            (two(401), 1.0, false),
+            (1.0, two(201), false),
+            (1.0, two(-201), false),
+            (1.0, 0.0, false),
+            (1.0, 5e-324, false),
+            (f64::INFINITY, 1.0, false),
+            (1.0, f64::NAN, false),
+        ] {
+            assert_eq!(moderate(rbar, t), inside, "{rbar:e} {t:e}");
+            if inside {
+                for x in [rbar, t * t, rbar * t, rbar * t * t] {
+                    assert!(well_inside(x), "{rbar:e} {t:e}: {x:e}");
+                }
+            }
+        }
     }
 
     #[test]

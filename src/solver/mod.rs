@@ -180,32 +180,37 @@ impl<const N: usize> Solution<N> {
     pub fn state(&self, t: f64) -> State<N> {
         let tf = self.law.t_final;
         let t = t.clamp(0.0, tf);
-        let s = tf - t; // time to go
         let rbar = self.law.rbar;
-        let (k, kt) = (rbar * tf, rbar * tf * tf);
-        // Where rbar, T^2, rbar T and rbar T^2 are all well inside the
-        // normal range, the state is evaluated as it is.
-        let plain = [rbar, tf * tf, k, kt].into_iter().all(scale::well_inside);
-        let (position, velocity) = if tf == 0.0 || plain {
-            let (w, z) = self.planar_state(s, rbar, tf, 0);
-            (self.plane.lift(&w), self.plane.lift(&z))
-        } else {
-            // Evaluated with rbar and T in [1, 2) (exact powers of two, by
-            // which the state scales linearly) and scaled back after the
-            // lift, so that no intermediate overflows or underflows.
-            let (b, e) = (scale::exponent(rbar), scale::exponent(tf));
-            let (rs, ts) = (scale::ldexp(rbar, -b), scale::ldexp(tf, -e));
-            let (w, z) = self.planar_state(scale::ldexp(s, -e), rs, ts, e);
-            let back = |v: SVector<f64, N>, n: i32| v.map(|x| scale::ldexp(x, n));
-            (
-                back(self.plane.lift(&w), b + 2 * e),
-                back(self.plane.lift(&z), b + e),
-            )
-        };
+        // Where rbar and T are moderate, so are rbar T and rbar T^2, and the
+        // state is evaluated as it is.
+        let plain = scale::moderate(rbar, tf);
+        if !(plain || tf == 0.0) {
+            return self.state_rescaled(t);
+        }
+        let (w, z) = self.planar_state(tf - t, rbar, tf, 0);
         State {
             t,
-            position,
-            velocity,
+            position: self.plane.lift(&w),
+            velocity: self.plane.lift(&z),
+            acceleration: self.acceleration(t),
+        }
+    }
+
+    /// [`Solution::state`] evaluated with rbar and T in [1, 2) (exact
+    /// powers of two, by which the state scales linearly) and scaled back
+    /// after the lift, so that no intermediate overflows or underflows.
+    #[cold]
+    #[inline(never)]
+    fn state_rescaled(&self, t: f64) -> State<N> {
+        let (rbar, tf) = (self.law.rbar, self.law.t_final);
+        let (b, e) = (scale::exponent(rbar), scale::exponent(tf));
+        let (rs, ts) = (scale::ldexp(rbar, -b), scale::ldexp(tf, -e));
+        let (w, z) = self.planar_state(scale::ldexp(tf - t, -e), rs, ts, e);
+        let back = |v: SVector<f64, N>, n: i32| v.map(|x| scale::ldexp(x, n));
+        State {
+            t,
+            position: back(self.plane.lift(&w), b + 2 * e),
+            velocity: back(self.plane.lift(&z), b + e),
             acceleration: self.acceleration(t),
         }
     }
