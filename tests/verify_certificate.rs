@@ -245,3 +245,70 @@ fn a_tiny_offset_beside_the_velocity_verifies_and_the_colinear_law_does_not() {
     assert!(!c.ok(), "{c:?}");
     assert!(!c.get("end_state").unwrap().ok, "{c:?}");
 }
+
+#[test]
+fn next_to_the_switching_curve_in_3d_the_bounds_are_tight_and_hold() {
+    // 3-D data moving straight at the goal at the switching speed
+    // sqrt(2 rbar |w0|) as exactly as the components allow, with a velocity
+    // across of about 1e-15 of |z0| (rbar = 1). There T is Hoelder-1/2 in
+    // the data: the certificate's bounds, from an f64 plane reduction, had
+    // a slack of ~1e-7 and still excluded these exact T (by 1e-8); from
+    // the components in double-double, the projection bound is T itself.
+    let cases = [
+        (
+            [-0.6388513452269629, 0.4089644398730285, -1.8331784522997454],
+            [0.6414356224138372, -0.41061878008864094, 1.8405940135083758],
+        ),
+        (
+            [0.9172565986770895, -0.2971188571104994, 1.3194080471838419],
+            [
+                -1.0147490117672913,
+                0.32869871643893867,
+                -1.4596439141768953,
+            ],
+        ),
+        (
+            [-0.05650627351943619, 0.6463914868657173, -0.685585816434796],
+            [0.08225021101728075, -0.940883779500916, 0.9979348231629759],
+        ),
+    ];
+    for (w, z) in cases {
+        let (w0, z0) = (Vector3::from(w), Vector3::from(z));
+        let s = solve(&w0, &z0, 1.0).unwrap();
+        let t = s.t_final();
+        // The 448-bit reference on the data reduced in 448 bits.
+        let (tm, res) = common::mp::time_continued_exact(common::mp::reduce_exact(w, z))
+            .expect("448-bit continuation");
+        assert!(res < 1e-100, "448-bit residual {res:e}");
+        let tm = common::mp::to_f64(&tm);
+        assert!(
+            ((t - tm) / tm).abs() <= 2.0 * f64::EPSILON,
+            "T = {t} against {tm}"
+        );
+        let v = tangent::verify::verify(&s);
+        assert!(
+            v.check().is_ok(),
+            "{:?}: {:?}",
+            v.check(),
+            v.certificate.checks
+        );
+        let (a, b) = s.law_coefficients();
+        let claim = |t_final: f64| {
+            certify(&Claim {
+                w0: &w,
+                z0: &z,
+                rbar: 1.0,
+                t_final,
+                a: a.as_slice(),
+                b: b.as_slice(),
+            })
+            .unwrap()
+        };
+        let lb = claim(t);
+        let check = lb.get("lower_bound").unwrap();
+        assert!(check.ok && check.limit < 5e-14, "{check:?}");
+        // A T 1e-13 short of the exact one fails the projection bound.
+        let short = claim(t * (1.0 - 1e-13));
+        assert!(!short.get("lower_bound").unwrap().ok, "{short:?}");
+    }
+}

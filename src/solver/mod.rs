@@ -10,7 +10,7 @@
 //! kept as the reference path.
 
 mod batch;
-mod dd;
+pub(crate) mod dd;
 pub mod integrals;
 pub mod one_d;
 pub mod paper;

@@ -1,7 +1,8 @@
 //! A certificate for any claimed solution, computed from the claim alone:
 //! the data `(w0, z0, rbar)`, a time `T` and a control law
 //! `r(t) = rbar (a + b t) / |a + b t|` in the data's coordinates. Nothing
-//! here calls the solver or its closed-form moments.
+//! here calls the solver or its closed-form moments; the bounds borrow only
+//! its double-double arithmetic.
 //!
 //! What the checks prove, together:
 //! * **`end_state`**: the law, integrated forward from the data by adaptive
@@ -18,12 +19,14 @@
 //!   included), which for this linear problem are sufficient: `T = T*`. No
 //!   separate costate check is needed, and none is made.
 //! * **`lower_bound`, `upper_bound`**: `T` lies between the largest 1-D
-//!   projection bound and the stop-then-go bound, each computed from the
-//!   data here, with a slack from rounding only: of those computations (16
-//!   eps of their condition, at most the square root of 16 eps of the
-//!   data's size near the switching surface, where they are Hoelder-1/2)
-//!   and of the claimed `T` itself (as much again, since near a bound `T`
-//!   is the same function of the data, plus
+//!   projection bound and the stop-then-go bound, each computed here from
+//!   the data's components in double-double (next to the switching curve
+//!   they are Hoelder-1/2 in the data, so an f64 rounding of the data's
+//!   projections moves them by `sqrt(eps)`), with a slack from rounding
+//!   only: of those computations (16 double-double roundings of their
+//!   condition, at most the square root of that of the data's size, plus
+//!   one f64 rounding of the bound) and of the claimed `T` itself (the
+//!   bound's again, plus
 //!   [`CLAIMED_TIME_ROUNDING`](crate::tolerances::CLAIMED_TIME_ROUNDING)).
 //!   Near the switching surface a law that nearly reaches the goal can
 //!   belong to a `T` off by the square root of the end-state tolerance;
@@ -52,6 +55,7 @@
 use super::quadrature::integrate;
 use crate::error::InputError;
 use crate::scale::{lifted, Scale};
+use crate::solver::dd::Dd;
 use crate::solver::one_d;
 use crate::tolerances;
 use nalgebra::Vector2;
@@ -158,7 +162,7 @@ pub use crate::tolerances::COLINEAR_ANGLE;
 /// The data in plane coordinates of its own (Gram-Schmidt on `w0`, `z0`),
 /// and whether the `turn` check applies to it (neither colinear nor a
 /// negligible offset beside the velocity).
-fn planar(w0: &[f64], z0: &[f64]) -> (Vector2<f64>, Vector2<f64>, bool) {
+fn planar(w0: &[f64], z0: &[f64]) -> Planar {
     let nw = norm(w0);
     let nz = norm(z0);
     // w0 lifted by an exact power of two first: a subnormal w0 divided by
@@ -169,7 +173,12 @@ fn planar(w0: &[f64], z0: &[f64]) -> (Vector2<f64>, Vector2<f64>, bool) {
     } else if nz > 0.0 {
         z0.iter().map(|v| v / nz).collect()
     } else {
-        return (Vector2::zeros(), Vector2::zeros(), false);
+        return Planar {
+            w: Vector2::zeros(),
+            z: Vector2::zeros(),
+            is_planar: false,
+            basis: [vec![0.0; w0.len()], vec![0.0; w0.len()]],
+        };
     };
     let along = dot(z0, &e1);
     let across: Vec<f64> = z0.iter().zip(&e1).map(|(z, e)| z - along * e).collect();
@@ -188,17 +197,45 @@ fn planar(w0: &[f64], z0: &[f64]) -> (Vector2<f64>, Vector2<f64>, bool) {
     // within rounding as well. The data is kept as it is for the bounds.
     let offset = nc * nw / nz.max(f64::MIN_POSITIVE);
     let negligible = !(offset > tolerances::NEGLIGIBLE_OFFSET * (nw + nz * nz));
-    (w, z, !(colinear || negligible))
+    let e2 = if nc > 0.0 {
+        across.iter().map(|v| v / nc).collect()
+    } else {
+        vec![0.0; w0.len()]
+    };
+    Planar {
+        w,
+        z,
+        is_planar: !(colinear || negligible),
+        basis: [e1, e2],
+    }
 }
 
+/// The data in plane coordinates of its own.
+struct Planar {
+    /// `w0` in the plane: `(|w0|, 0)`.
+    w: Vector2<f64>,
+    /// `z0` in the plane (its part across `w0` zero when colinear).
+    z: Vector2<f64>,
+    /// Whether the `turn` check applies.
+    is_planar: bool,
+    /// The plane's basis in `R^n` (the second zero where `z0` has no part
+    /// across `w0`).
+    basis: [Vec<f64>; 2],
+}
+
+/// Relative rounding of the bounds' double-double arithmetic: 16 roundings
+/// of `2^-104`.
+const BOUND_ROUNDING: f64 = 16.0 * 4.930380657631324e-32;
+
 /// Absolute rounding error (s) of a time `v + 2 sqrt(q)` (scaled problem)
-/// whose radicand `q` was computed from terms of size `size`: 16 eps of
-/// `size / sqrt(q)`, but at most `2 sqrt(16 eps size)` (where `q` is at
-/// rounding level, the time is Hoelder-1/2 in the data).
+/// whose radicand `q` was computed in double-double from terms of size
+/// `size`: [`BOUND_ROUNDING`] of `size / sqrt(q)`, but at most
+/// `2 sqrt(BOUND_ROUNDING size)` (where `q` is at rounding level, the time
+/// is Hoelder-1/2 in the data), and one f64 rounding of the time itself.
 fn sqrt_slack(v: f64, q: f64, size: f64) -> f64 {
-    let e = 16.0 * f64::EPSILON;
+    let e = BOUND_ROUNDING;
     let linear = e * (v.abs() + size / q.max(f64::MIN_POSITIVE).sqrt());
-    linear.min(e * v.abs() + 2.0 * (e * size).sqrt())
+    linear.min(e * v.abs() + 2.0 * (e * size).sqrt()) + f64::EPSILON * (v.abs() + 2.0 * q.sqrt())
 }
 
 /// The direction `phi` of the plane that maximises the 1-D time of the
@@ -239,28 +276,69 @@ fn best_projection(w: Vector2<f64>, z: Vector2<f64>, rbar: f64) -> (f64, f64) {
     }
 }
 
-/// The largest 1-D projection bound (scaled problem, rbar = 1) and its
-/// slack: for every unit `d` in the plane, `T >= T1(d.w, d.z)`.
-fn lower_bound(w: Vector2<f64>, z: Vector2<f64>) -> (f64, f64) {
-    let (phi, bound) = best_projection(w, z, 1.0);
-    let d = Vector2::new(phi.cos(), phi.sin());
-    let (x, v) = (d.dot(&w), d.dot(&z));
-    // Mirrored so that the radicand is v^2 / 2 + x with x + v|v|/2 >= 0.
-    let (x, v) = if x + v * v.abs() / 2.0 < 0.0 {
+/// `x / rbar` for each component, in double-double.
+fn over(x: &[f64], rbar: f64) -> Vec<Dd> {
+    let r = Dd::from(rbar);
+    x.iter().map(|&v| Dd::from(v) / r).collect()
+}
+
+fn dot_dd(x: &[Dd], y: &[Dd]) -> Dd {
+    x.iter().zip(y).fold(Dd::ZERO, |s, (a, b)| s + *a * *b)
+}
+
+/// The largest 1-D projection bound (scaled problem) and its slack: for
+/// every `d`, `T >= T1(d.w0, d.z0)` under the bound `|d| rbar`. The
+/// direction is the best of the plane's found in f64 from the planar data;
+/// the projection and the 1-D time are taken from the components in
+/// double-double, since next to the switching curve the time is
+/// Hoelder-1/2 in the projected data, so an f64 rounding of them (or of
+/// the plane reduction) moves it by `sqrt(eps)`.
+fn lower_bound(plane: &Planar, w0: &[f64], z0: &[f64], rbar: f64) -> (f64, f64) {
+    let (phi, _) = best_projection(plane.w, plane.z, 1.0);
+    let [e1, e2] = &plane.basis;
+    let d: Vec<Dd> = e1
+        .iter()
+        .zip(e2)
+        .map(|(a, b)| Dd::from(a * phi.cos()) + Dd::from(b * phi.sin()))
+        .collect();
+    let nd = dot_dd(&d, &d).sqrt();
+    if !(nd.hi > 0.0) {
+        // At rest at the goal (no plane): the bound is T >= 0.
+        return (0.0, 0.0);
+    }
+    let (x, v) = (dot_dd(&d, &over(w0, rbar)), dot_dd(&d, &over(z0, rbar)));
+    // Mirrored so that the radicand is v^2 / 2 + |d| x with
+    // |d| x + v|v|/2 >= 0.
+    let vabs = if v.hi < 0.0 { -v } else { v };
+    let (x, v) = if (nd * x + (v * vabs).scale(0.5)).hi < 0.0 {
         (-x, -v)
     } else {
         (x, v)
     };
-    (bound, sqrt_slack(v, v * v / 2.0 + x, v * v / 2.0 + x.abs()))
+    let q = (v * v).scale(0.5) + nd * x;
+    let q = if q.hi > 0.0 { q } else { Dd::ZERO };
+    let t = (v + q.sqrt().scale(2.0)) / nd;
+    let size = (v * v).hi / 2.0 + (nd * x).hi.abs();
+    let slack = sqrt_slack(v.hi, q.hi, size) / nd.hi;
+    (t.value(), slack)
 }
 
-/// The stop-then-go bound (scaled problem) and its slack.
-fn upper_bound(w: Vector2<f64>, z: Vector2<f64>) -> (f64, f64) {
-    let nz = z.norm();
-    let stop = w + z * (nz / 2.0);
-    let s = stop.norm();
-    let size = w.norm() + nz * nz / 2.0;
-    (nz + 2.0 * s.sqrt(), sqrt_slack(nz, s, size))
+/// The stop-then-go bound (scaled problem) and its slack, from the
+/// components in double-double: brake to rest along `z0` (`|z0|/rbar`),
+/// then move rest to rest to the goal (`2 sqrt(s/rbar)`, `s` the distance
+/// left, which cancels next to the switching curve).
+fn upper_bound(w0: &[f64], z0: &[f64], rbar: f64) -> (f64, f64) {
+    let (w, z) = (over(w0, rbar), over(z0, rbar));
+    let nz = dot_dd(&z, &z).sqrt();
+    let stop: Vec<Dd> = w
+        .iter()
+        .zip(&z)
+        .map(|(w, z)| *w + (*z * nz).scale(0.5))
+        .collect();
+    let s = dot_dd(&stop, &stop).sqrt();
+    let size = dot_dd(&w, &w).sqrt().hi + nz.hi * nz.hi / 2.0;
+    let t = nz + s.sqrt().scale(2.0);
+    (t.value(), sqrt_slack(nz.hi, s.hi, size))
 }
 
 /// A claim in units where `rbar` and the time scale are near 1 (exact
@@ -338,7 +416,8 @@ pub fn certify(claim: &Claim<'_>) -> Result<Certificate, ClaimError> {
     let claim = &scaled.claim();
     let (tf, rbar) = (claim.t_final, claim.rbar);
     let scaled = |v: &[f64]| -> Vec<f64> { v.iter().map(|x| x / rbar).collect() };
-    let (w, z, is_planar) = planar(&scaled(claim.w0), &scaled(claim.z0));
+    let plane = planar(&scaled(claim.w0), &scaled(claim.z0));
+    let is_planar = plane.is_planar;
     let mut checks = Vec::with_capacity(4);
     let end = end_state(claim);
     checks.push(Check {
@@ -347,8 +426,8 @@ pub fn certify(claim: &Claim<'_>) -> Result<Certificate, ClaimError> {
         limit: tolerances::STATE_RESIDUAL,
         ok: end <= tolerances::STATE_RESIDUAL,
     });
-    let (lb, lb_slack) = lower_bound(w, z);
-    let (ub, ub_slack) = upper_bound(w, z);
+    let (lb, lb_slack) = lower_bound(&plane, claim.w0, claim.z0, rbar);
+    let (ub, ub_slack) = upper_bound(claim.w0, claim.z0, rbar);
     let relative = |x: f64| if tf > 0.0 { x / tf } else { x };
     let own = tolerances::CLAIMED_TIME_ROUNDING;
     // Where T is close to a bound it is the same function of the data, so

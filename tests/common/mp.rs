@@ -213,8 +213,26 @@ fn newton(
 /// data passes so close to `Q = 0`, where the moments are not smooth, that
 /// it cannot be followed.
 pub fn time_continued(wx: f64, z1: f64, zp: f64) -> Option<(F, f64)> {
+    time_continued_exact([f(wx), f(z1), f(zp)])
+}
+
+/// The planar data `(|w0|, z0 . w0 / |w0|, |z0 - z1 w0/|w0||)` of 3-D data
+/// (rbar = 1), reduced in 448 bits.
+pub fn reduce_exact(w0: [f64; 3], z0: [f64; 3]) -> [F; 3] {
+    let dot =
+        |a: [f64; 3], b: [f64; 3]| (0..3).fold(f(0.0), |s, i| add(&s, &mul(&f(a[i]), &f(b[i]))));
+    let wx = sqrt(&dot(w0, w0));
+    let z1 = div(&dot(w0, z0), &wx);
+    let zp = sqrt(&sub(&dot(z0, z0), &mul(&z1, &z1)));
+    [wx, z1, zp]
+}
+
+/// [`time_continued`] on data given in 448 bits (`zp > 0`).
+pub fn time_continued_exact(data: [F; 3]) -> Option<(F, f64)> {
     use nalgebra::Vector2;
     let mut cc = Consts::new().expect("astro-float constants");
+    let [wxf, z1f, zpf] = data;
+    let (wx, z1, zp) = (to_f64(&wxf), to_f64(&z1f), to_f64(&zpf));
     let zp0 = zp.signum() * 1e-3 * z1.abs();
     let s = tangent::solve(&Vector2::new(wx, 0.0), &Vector2::new(z1, zp0), 1.0).ok()?;
     let tangent::Case::Planar {
@@ -235,8 +253,8 @@ pub fn time_continued(wx: f64, z1: f64, zp: f64) -> Option<(F, f64)> {
         div(&pp[0], &pn2),
         div(&pp[1], &pn2).neg(),
     ];
-    let w = [f(wx), f(0.0)];
-    let data = |zp: &F| [f(z1), zp.clone()];
+    let w = [wxf, f(0.0)];
+    let data = |zp: &F| [z1f.clone(), zp.clone()];
     let (mut u, res) = newton(start, &w, &data(&f(zp0)), 40, &mut cc);
     if res > 1e-100 {
         return None;
@@ -247,7 +265,7 @@ pub fn time_continued(wx: f64, z1: f64, zp: f64) -> Option<(F, f64)> {
     let ten = f(10.0);
     let zp_at = |e: f64, cc: &mut Consts| -> F {
         if e == goal {
-            f(zp)
+            zpf.clone()
         } else {
             mul(&f(zp0), &ten.pow(&f(e), PREC, RM, cc))
         }
