@@ -306,7 +306,8 @@ fn next_to_the_switching_curve_in_3d_the_bounds_are_tight_and_hold() {
         };
         let lb = claim(t);
         let check = lb.get("lower_bound").unwrap();
-        assert!(check.ok && check.limit < 5e-14, "{check:?}");
+        // The README's slack of 1.5e-14.
+        assert!(check.ok && check.limit < 1.6e-14, "{check:?}");
         // A T 1e-13 short of the exact one fails the projection bound.
         let short = claim(t * (1.0 - 1e-13));
         assert!(!short.get("lower_bound").unwrap().ok, "{short:?}");
