@@ -27,6 +27,12 @@ pub const NEAR_SWITCHING_SURFACE: f64 = 0.05;
 /// which carry no cancellation.
 pub const STATE_REFINEMENT_BELOW: f64 = 1e-2;
 
+/// Planar data next to the switching surface whose velocity across `w` is
+/// below this fraction of the velocity along it get a second start for the
+/// double-double finish, from the 1-D law of the part along `w` (where the
+/// f64 solve can stop on a near-root: `solver::colinear_start`).
+pub const COLINEAR_START_BELOW: f64 = 1e-4;
+
 /// A refinement on the state equations is accepted (and makes the solve
 /// converged) when its error in the verification's measure
 /// (`|dw| / (rbar T^2) + |dz| / (rbar T)`) is below this, inside

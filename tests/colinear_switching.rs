@@ -271,3 +271,37 @@ fn exact_planar_data_at_the_curve_verify_through_the_transition() {
     let jump = (times[1] - times[0]) / times[0];
     assert!(jump > 3.5e-9 && jump < 4.5e-9, "{times:?}: {jump:e}");
 }
+
+/// 3-D data whose speed is 1e-13 below the switching speed, moving at the
+/// goal with a velocity across of 1e-12 to 1e-10 of it: the optimal control
+/// turns in a sliver at the start of the move, which the state equations
+/// barely see. The f64 solve stopped on a sliver 1e5 times too long, `T`
+/// 5e-14 to 7.2e-14 below the projection bound, on 30-48% of the cases
+/// (measured before the fix); the double-double finish from the 1-D law's
+/// turn finds the sliver, and every case verifies.
+#[test]
+fn below_the_switching_curve_the_starting_sliver_is_found() {
+    let mut g = SplitMix64::new(3);
+    let rbar = 1.5;
+    for across in [1e-12, 1e-11, 1e-10] {
+        for k in 0..300 {
+            let d = unit3(&mut g);
+            let p0 = unit3(&mut g);
+            let p = (p0 - d * p0.dot(&d)).normalize();
+            let l = g.uniform(0.1, 2.0);
+            let speed = (2.0 * rbar * l).sqrt() * (1.0 - 1e-13 * g.uniform(0.5, 1.0));
+            let (w0, z0) = (
+                d * l,
+                -d * speed + p * (speed * across * g.uniform(0.5, 1.0)),
+            );
+            let s = tangent::solve(&w0, &z0, rbar).unwrap();
+            let v = tangent::verify::verify(&s);
+            assert!(
+                v.check().is_ok(),
+                "across {across:e}, case {k}: {:?} {:?} for {w0:?} {z0:?}",
+                v.check(),
+                v.certificate.checks
+            );
+        }
+    }
+}

@@ -470,6 +470,30 @@ fn precise_data<const N: usize>(
         })
 }
 
+/// A start for the double-double finish of planar data next to colinear
+/// (`|z_perp| <` [`tolerances::COLINEAR_START_BELOW`] `|z_along|`, scaled
+/// units) from the 1-D law of its part along `w`: `v = T1 u_final` and
+/// `P = -T1 / s1`, whose line turns the control where the bang-bang law
+/// switches, with the f64 solution's `Im P`. Below the 1-D switching curve
+/// the optimal turn is a sliver at the start of the move that moves `T`
+/// by its length squared, so the state equations barely see it: the f64
+/// solve stops on a sliver some 1e5 times too long, `T` 5e-14 to 7e-14
+/// short, from which the finish does not converge, while from here it
+/// does. `None` for data far from colinear, or a 1-D law without a
+/// switch.
+fn colinear_start(wx: f64, z: [f64; 2], p: [f64; 2]) -> Option<(Complex<f64>, [f64; 2])> {
+    if !(z[1].abs() < tolerances::COLINEAR_START_BELOW * z[0].abs()) {
+        return None;
+    }
+    let b = one_d::solve(wx, z[0]);
+    (b.s1 > 0.0 && b.s1 < b.t_final && p[1].is_finite()).then(|| {
+        (
+            Complex::new(b.t_final * b.u_final, 0.0),
+            [-b.t_final / b.s1, p[1]],
+        )
+    })
+}
+
 /// [`solve`] in the units of `scale`, where `rbar` and the time scale are
 /// near 1, given the data's largest components `[|w0|_max, |z0|_max]`
 /// (which `scale` was formed from).
@@ -582,11 +606,15 @@ fn solve_scaled<const N: usize>(
             if near_surface && start.0.norm_sqr().is_finite() {
                 // T's condition there exceeds what f64 residuals resolve:
                 // finish in double-double, on the reduced data formed from
-                // the components (`precise`).
+                // the components (`precise`), from the f64 solution and,
+                // next to colinear, from the 1-D law's.
                 let (ws, zs) = scaled();
-                if let Some(q) = precise_data(&ws, &zs, rbar, z[1])
-                    .and_then(|data| precise::polish(data, start.0, start.1))
-                {
+                if let Some(q) = precise_data(&ws, &zs, rbar, z[1]).and_then(|data| {
+                    precise::polish(data, start.0, start.1).or_else(|| {
+                        let (v, p) = colinear_start(w[0], z, start.1)?;
+                        precise::polish(data, v, p)
+                    })
+                }) {
                     if q.t.is_finite() && q.t > 0.0 {
                         (t_final, rot, c.p, c.converged) = (q.t, q.v / nrm(q.v), q.p, true);
                         rate = rot / t_final;
