@@ -311,10 +311,18 @@ fn one_line_refusal(args: &[&str], expect: &str) {
     assert!(err.len() < 1000, "{}", err.len());
 }
 
-fn scratch(name: &str, text: &str) -> String {
-    let path = std::env::temp_dir().join(format!("tangent-contract-{}-{name}", std::process::id()));
-    std::fs::write(&path, text).unwrap();
-    path.display().to_string()
+/// A scratch file holding `text` (its name ending in `name`), removed when
+/// the first value is dropped, and its path.
+fn scratch(name: &str, text: &str) -> (tempfile::TempPath, String) {
+    let file = tempfile::Builder::new()
+        .prefix("tangent-contract-")
+        .suffix(&format!("-{name}"))
+        .tempfile()
+        .unwrap();
+    std::fs::write(file.path(), text).unwrap();
+    let path = file.into_temp_path();
+    let shown = path.display().to_string();
+    (path, shown)
 }
 
 #[test]
@@ -324,7 +332,7 @@ fn loaders_and_arguments_refuse_what_would_crash_or_exhaust_the_machine() {
         "<x>".repeat(20_000),
         "</x>".repeat(20_000)
     );
-    let deep = scratch("deep.urdf", &deep);
+    let (_deep, deep) = scratch("deep.urdf", &deep);
     for args in [vec!["robot", "info", &deep], vec!["fk", "--robot", &deep]] {
         one_line_refusal(&args, "nested more than 256");
     }
@@ -382,7 +390,7 @@ fn loaders_and_arguments_refuse_what_would_crash_or_exhaust_the_machine() {
         r#"lower="-inf" old=""#,
         1,
     );
-    let lower = scratch("lower.urdf", &lower);
+    let (_lower, lower) = scratch("lower.urdf", &lower);
     one_line_refusal(&["fk", "--robot", &lower], "lower limit -inf");
     // A star of 10^4 leaves: the message names a few and counts the rest.
     let mut star = String::from(r#"<robot name="star"><link name="hub"/>"#);
@@ -392,7 +400,7 @@ fn loaders_and_arguments_refuse_what_would_crash_or_exhaust_the_machine() {
         );
     }
     star += "</robot>";
-    let star = scratch("star.urdf", &star);
+    let (_star, star) = scratch("star.urdf", &star);
     one_line_refusal(&["fk", "--robot", &star], "and 9992 more");
     // A chain of 10^4 revolute links: the default workspace estimate would
     // run for minutes; it is refused at once with its cost.
@@ -404,7 +412,7 @@ fn loaders_and_arguments_refuse_what_would_crash_or_exhaust_the_machine() {
         );
     }
     chain += "</robot>";
-    let chain = scratch("chain.urdf", &chain);
+    let (_chain, chain) = scratch("chain.urdf", &chain);
     let clock = std::time::Instant::now();
     one_line_refusal(&["robot", "info", &chain], "1.0e10 joint updates");
     assert!(clock.elapsed().as_secs() < 30);

@@ -1,7 +1,6 @@
 //! `tangent plan`, `tangent robot srdf` and `tangent move --scene`: the
 //! report, the CSV, exit codes 0 / 1 / 2 and one-line errors.
 
-use std::path::PathBuf;
 use std::process::Command;
 
 mod cli_common;
@@ -15,15 +14,19 @@ fn root(rel: &str) -> String {
     format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tangent-cli-plan-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A scratch folder for the files a test writes, removed when the test
+/// ends (also when it fails).
+fn scratch(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("tangent-cli-plan-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 #[test]
 fn plan_finds_the_detour_and_writes_tip_and_joint_columns() {
-    let dir = scratch("detour");
+    let tmp = scratch("detour");
+    let dir = tmp.path();
     let csv = dir.join("plan.csv");
     let (code, out, err) = tangent(&[
         "plan",
@@ -144,7 +147,8 @@ fn plan_finds_the_detour_and_writes_tip_and_joint_columns() {
 /// warning says that only velocity limits bind).
 #[test]
 fn plan_files_take_an_rbar_cap_and_joint_acceleration_limits() {
-    let dir = scratch("accel");
+    let tmp = scratch("accel");
+    let dir = tmp.path();
     let run = |extra: &str| {
         let plan = dir.join("plan.json");
         std::fs::write(
@@ -176,7 +180,8 @@ fn plan_files_take_an_rbar_cap_and_joint_acceleration_limits() {
 
 #[test]
 fn plan_without_search_exits_one_and_says_why() {
-    let dir = scratch("nosearch");
+    let tmp = scratch("nosearch");
+    let dir = tmp.path();
     let plan = dir.join("plan.json");
     let scene = root("examples/scenes/ur5e_table.json");
     std::fs::write(
@@ -199,7 +204,8 @@ fn plan_without_search_exits_one_and_says_why() {
 
 #[test]
 fn bad_plan_files_exit_two_with_one_line() {
-    let dir = scratch("bad");
+    let tmp = scratch("bad");
+    let dir = tmp.path();
     let urdf = root("robots/ur5e/ur5e.urdf");
     let cases = [
         ("{", "invalid JSON"),
@@ -346,7 +352,8 @@ fn plan_writes_the_trajectory_as_a_ros_joint_trajectory() {
     assert_eq!(duration(0.001), (0, 1_000_000));
     assert_eq!(duration(1.5), (1, 500_000_000));
     assert_eq!(duration(2.9999999999), (3, 0));
-    let dir = scratch("ros");
+    let tmp = scratch("ros");
+    let dir = tmp.path();
     let (csv, ros) = (dir.join("plan.csv"), dir.join("plan.json"));
     let (code, out, err) = tangent(&[
         "plan",
@@ -439,7 +446,8 @@ fn stream_writes_samples_as_json_lines() {
     assert!(clock.elapsed().as_secs_f64() >= tf);
     assert_eq!(out.lines().count(), (tf * 50.0).floor() as usize + 2);
     // Not ok: exit 1, one line, nothing on stdout.
-    let dir = scratch("stream");
+    let tmp = scratch("stream");
+    let dir = tmp.path();
     let blocked = dir.join("blocked.json");
     let text = std::fs::read_to_string(&plan)
         .unwrap()
@@ -480,7 +488,8 @@ fn stream_writes_samples_as_json_lines() {
 /// same answers on one worker as on all.
 #[test]
 fn plan_batch_answers_every_record_in_order() {
-    let dir = scratch("batch");
+    let tmp = scratch("batch");
+    let dir = tmp.path();
     let batch = dir.join("batch.jsonl");
     let mut text = std::fs::read_to_string(root("examples/scenes/batch.jsonl"))
         .unwrap()

@@ -12,17 +12,23 @@ fn lines(out: &str) -> Vec<Value> {
         .collect()
 }
 
-fn spec_file(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("tangent-cli-servo-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path.display().to_string()
+/// A scratch spec file holding `text` (its name ending in `name`), removed
+/// when the first value is dropped, and its path.
+fn spec_file(name: &str, text: &str) -> (tempfile::TempPath, String) {
+    let file = tempfile::Builder::new()
+        .prefix("tangent-cli-servo-")
+        .suffix(&format!("-{name}"))
+        .tempfile()
+        .unwrap();
+    std::fs::write(file.path(), text).unwrap();
+    let path = file.into_temp_path();
+    let shown = path.display().to_string();
+    (path, shown)
 }
 
 #[test]
 fn replan_reports_arrival_with_the_documented_fields() {
-    let path = spec_file(
+    let (_file, path) = spec_file(
         "ok.json",
         r#"{"w0": [0.4, -0.2, 0.1], "z0": [0.0, 0.5, 0.0], "rbar": 4.0, "rate_hz": 1000,
             "disturbance": null, "actuator_gain": 1.0,
@@ -67,7 +73,7 @@ fn replan_with_every_disturbance_arrives() {
         ),
         ("weak.json", "null", 0.8),
     ] {
-        let path = spec_file(
+        let (_file, path) = spec_file(
             name,
             &format!(
                 r#"{{"w0": [0.3, 0.1], "z0": [-0.2, 0.4], "rbar": 3.0, "rate_hz": 500,
@@ -84,7 +90,7 @@ fn replan_with_every_disturbance_arrives() {
 
 #[test]
 fn replan_that_does_not_arrive_exits_1_and_bad_specs_exit_2() {
-    let path = spec_file(
+    let (_file, path) = spec_file(
         "noisy.json",
         r#"{"w0": [1.0], "z0": [0.0], "rbar": 1.0, "rate_hz": 100,
             "disturbance": {"kind": "noise", "sigma": 1.0, "seed": 1}, "max_time": 4.0}"#,
@@ -137,7 +143,7 @@ fn replan_that_does_not_arrive_exits_1_and_bad_specs_exit_2() {
         ),
         ("broken.json", r#"{"w0": [1"#, "broken.json"),
     ] {
-        let path = spec_file(name, text);
+        let (_file, path) = spec_file(name, text);
         let (code, out, err) = tangent(&["replan", &path], "");
         assert_eq!(code, 2, "{name}: {out}");
         assert!(out.is_empty());

@@ -4,7 +4,7 @@
 mod robots_common;
 
 use nalgebra::{Isometry3, Vector3};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use tangent::collision::srdf::{generate, SrdfOptions};
 use tangent::collision::{
     check_path, configuration_clearance, CollisionModel, MeshMode, ModelOptions, Other,
@@ -236,16 +236,19 @@ fn bad_srdfs_are_errors_that_say_why() {
         .contains("/nonexistent.srdf"));
 }
 
-/// A scratch folder for files a test writes.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tangent-collision-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A scratch folder for the files a test writes, removed when the test
+/// ends (also when it fails).
+fn scratch(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("tangent-collision-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 #[test]
 fn bad_scenes_are_errors_naming_the_entry_and_the_field() {
-    let dir = scratch("scenes");
+    let tmp = scratch("scenes");
+    let dir = tmp.path();
     let cases: &[(&str, &[&str])] = &[
         (
             r#"{"obstacles": [{"name": "a", "shape": "cone", "radius": 1}]}"#,
@@ -396,7 +399,8 @@ fn panda_meshes_become_hulls_that_hold_every_vertex_and_touch_the_extremes() {
         }
     }
     // A scaled mesh as an obstacle: a point at the scaled extreme is on it.
-    let dir = scratch("mesh");
+    let tmp = scratch("mesh");
+    let dir = tmp.path();
     let stl = format!(
         "{}/robots/panda/meshes/collision/hand.stl",
         env!("CARGO_MANIFEST_DIR")
@@ -458,7 +462,8 @@ fn two_boxes_are_measured_right_where_parrys_cuboid_shortcut_is_wrong() {
 
 #[test]
 fn obj_and_collada_meshes_load_with_their_scale() {
-    let dir = scratch("formats");
+    let tmp = scratch("formats");
+    let dir = tmp.path();
     // A unit cube, corners at 0 and 1, as OBJ and as COLLADA.
     let corners: Vec<[f64; 3]> = (0..8)
         .map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
