@@ -2,6 +2,8 @@
 //! hardening issue as a regression test, and a seeded suite of 10^5 hostile
 //! lines per line-oriented command.
 
+mod cli_common;
+
 use std::io::{BufRead, BufReader, Write};
 use std::process::{Command, Stdio};
 use tangent::rng::SplitMix64;
@@ -311,18 +313,10 @@ fn one_line_refusal(args: &[&str], expect: &str) {
     assert!(err.len() < 1000, "{}", err.len());
 }
 
-/// A scratch file holding `text` (its name ending in `name`), removed when
-/// the first value is dropped, and its path.
+/// A scratch file holding `text`, removed when the first value is dropped,
+/// and its path.
 fn scratch(name: &str, text: &str) -> (tempfile::TempPath, String) {
-    let file = tempfile::Builder::new()
-        .prefix("tangent-contract-")
-        .suffix(&format!("-{name}"))
-        .tempfile()
-        .unwrap();
-    std::fs::write(file.path(), text).unwrap();
-    let path = file.into_temp_path();
-    let shown = path.display().to_string();
-    (path, shown)
+    cli_common::scratch_file("tangent-contract", name, text)
 }
 
 #[test]

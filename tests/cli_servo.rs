@@ -12,18 +12,10 @@ fn lines(out: &str) -> Vec<Value> {
         .collect()
 }
 
-/// A scratch spec file holding `text` (its name ending in `name`), removed
-/// when the first value is dropped, and its path.
+/// A scratch file holding `text`, removed when the first value is dropped,
+/// and its path.
 fn spec_file(name: &str, text: &str) -> (tempfile::TempPath, String) {
-    let file = tempfile::Builder::new()
-        .prefix("tangent-cli-servo-")
-        .suffix(&format!("-{name}"))
-        .tempfile()
-        .unwrap();
-    std::fs::write(file.path(), text).unwrap();
-    let path = file.into_temp_path();
-    let shown = path.display().to_string();
-    (path, shown)
+    cli_common::scratch_file("tangent-cli-servo", name, text)
 }
 
 #[test]

@@ -1,5 +1,5 @@
-//! Shared helper of the command-line tests: run the built `tangent` with
-//! arguments and standard input.
+//! Shared helpers of the command-line tests: run the built `tangent` with
+//! arguments and standard input, and write scratch files.
 #![allow(dead_code)]
 
 use std::io::Write;
@@ -27,4 +27,18 @@ pub fn tangent(args: &[&str], input: &str) -> (i32, String, String) {
         String::from_utf8(out.stdout).unwrap(),
         String::from_utf8(out.stderr).unwrap(),
     )
+}
+
+/// A scratch file holding `text`, named `{prefix}-...-{name}`, removed when
+/// the first value is dropped (also when the test fails), and its path.
+pub fn scratch_file(prefix: &str, name: &str, text: &str) -> (tempfile::TempPath, String) {
+    let file = tempfile::Builder::new()
+        .prefix(&format!("{prefix}-"))
+        .suffix(&format!("-{name}"))
+        .tempfile()
+        .unwrap();
+    std::fs::write(file.path(), text).unwrap();
+    let path = file.into_temp_path();
+    let shown = path.display().to_string();
+    (path, shown)
 }
