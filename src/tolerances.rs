@@ -155,6 +155,12 @@ pub const MAX_ADVANCE_STEPS: usize = 1_000_000;
 /// from their computation).
 pub const CLAIMED_TIME_ROUNDING: f64 = 64.0 * f64::EPSILON;
 
+/// Contract checked by [`crate::verify::law::certify`]: relative rounding
+/// of the time bounds' double-double arithmetic, 16 roundings of `2^-104`
+/// (`EPSILON^2`), for their condition; near the switching curve, where the
+/// bounds are Hoelder-1/2 in the data, its square root.
+pub const BOUND_ROUNDING: f64 = 16.0 * f64::EPSILON * f64::EPSILON;
+
 /// Contract checked by [`crate::verify::law::certify`]: the velocity
 /// across the line of `w0`, relative to the move's speed scale `|z0| +
 /// sqrt(rbar |w0|)`, below which the data is treated as colinear by the

@@ -223,17 +223,13 @@ struct Planar {
     basis: [Vec<f64>; 2],
 }
 
-/// Relative rounding of the bounds' double-double arithmetic: 16 roundings
-/// of `2^-104`.
-const BOUND_ROUNDING: f64 = 16.0 * 4.930380657631324e-32;
-
 /// Absolute rounding error (s) of a time `v + 2 sqrt(q)` (scaled problem)
 /// whose radicand `q` was computed in double-double from terms of size
-/// `size`: [`BOUND_ROUNDING`] of `size / sqrt(q)`, but at most
+/// `size`: [`BOUND_ROUNDING`](tolerances::BOUND_ROUNDING) of `size / sqrt(q)`, but at most
 /// `2 sqrt(BOUND_ROUNDING size)` (where `q` is at rounding level, the time
 /// is Hoelder-1/2 in the data), and one f64 rounding of the time itself.
 fn sqrt_slack(v: f64, q: f64, size: f64) -> f64 {
-    let e = BOUND_ROUNDING;
+    let e = tolerances::BOUND_ROUNDING;
     let linear = e * (v.abs() + size / q.max(f64::MIN_POSITIVE).sqrt());
     linear.min(e * v.abs() + 2.0 * (e * size).sqrt()) + f64::EPSILON * (v.abs() + 2.0 * q.sqrt())
 }
