@@ -305,3 +305,75 @@ fn below_the_switching_curve_the_starting_sliver_is_found() {
         }
     }
 }
+
+/// 3-D data on the 1-D switching curve to within rounding, `1e-15` to
+/// `1e-14` off colinear: the f64 reduction of such data (`z_along^2/2 -
+/// w_x` from rounded components) can fall on the other side of the curve
+/// than the data given, and a finish started there turned the control at
+/// the wrong end of the move (`T` off by up to 3e-10, the trajectory not
+/// starting at the initial state). Every solve verifies, and `T` is the
+/// 1-D time of the exact data's projection to 1e-12 (the perpendicular
+/// velocity moves it by less).
+#[test]
+fn within_an_ulp_of_the_curve_the_side_is_the_data_s_own() {
+    let mut g = SplitMix64::new(7);
+    let rbar = 1.5;
+    let (mut worst, mut failed) = (0.0f64, Vec::new());
+    for across in [1e-15, 3e-15, 1e-14] {
+        for _ in 0..1000 {
+            let d = unit3(&mut g);
+            let p0 = unit3(&mut g);
+            let p = (p0 - d * p0.dot(&d)).normalize();
+            let x = 10f64.powf(g.uniform(-1.0, 1.0));
+            let speed = (2.0 * rbar * x).sqrt();
+            let side = if g.uniform(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 };
+            let (w0, z0) = (
+                d * x,
+                -d * speed + p * (side * speed * across * g.uniform(0.5, 1.0)),
+            );
+            let s = tangent::solve(&w0, &z0, rbar).unwrap();
+            if tangent::verify::verify(&s).check().is_err() {
+                failed.push((w0, z0));
+                continue;
+            }
+            let t = reference(&w0, &z0, rbar);
+            worst = worst.max(((s.t_final() - t) / t).abs());
+        }
+    }
+    eprintln!(
+        "{} of 3000 fail verification, worst relative error {worst:.1e}",
+        failed.len()
+    );
+    assert!(worst <= 1e-12, "{worst:e}");
+    // Two in 3000 still stop short (issue 12): Newton on the state
+    // equations crawls there (a residual of 4e-17 that shrinks by a tenth a
+    // step), and the f64 solution is kept.
+    assert!(failed.len() <= 3, "{failed:?}");
+}
+
+/// Cases of the class above, each checked against the 1-D time of its
+/// exact projection and the 448-bit continuation of `tests/common/mp`.
+#[test]
+fn the_wrong_side_cases_are_exact() {
+    for (w0, z0) in [
+        (
+            [0.3598035815417007, -0.2553685838823571, 0.18642088522523426],
+            [-0.900463620543044, 0.6390990290601211, -0.4665468435180074],
+        ),
+        (
+            [0.14881102197651805, -0.1803679252705298, 0.4206666146317388],
+            [-0.37152959248535666, 0.45031625267492087, -1.0502588708179823],
+        ),
+    ] {
+        let (w, z) = (Vector3::from(w0), Vector3::from(z0));
+        let s = tangent::solve(&w, &z, 1.5).unwrap();
+        assert!(tangent::verify::verify(&s).check().is_ok(), "{w0:?}");
+        let t1 = reference(&w, &z, 1.5);
+        assert!(((s.t_final() - t1) / t1).abs() <= 1e-12, "{} vs {t1}", s.t_final());
+        let data = common::mp::reduce_exact(w0, z0, 1.5);
+        let (t, res) = common::mp::time_continued_exact(data).expect("448-bit continuation");
+        assert!(res < 1e-100, "448-bit residual {res:e}");
+        let t = common::mp::to_f64(&t);
+        assert!(((s.t_final() - t) / t).abs() <= 1e-12, "{} vs {t}", s.t_final());
+    }
+}

@@ -472,26 +472,38 @@ fn precise_data<const N: usize>(
 
 /// A start for the double-double finish of planar data next to colinear
 /// (`|z_perp| <` [`tolerances::COLINEAR_START_BELOW`] `|z_along|`, scaled
-/// units) from the 1-D law of its part along `w`: `v = T1 u_final` and
-/// `P = -T1 / s1`, whose line turns the control where the bang-bang law
-/// switches, with the f64 solution's `Im P`. Below the 1-D switching curve
-/// the optimal turn is a sliver at the start of the move that moves `T`
-/// by its length squared, so the state equations barely see it: the f64
-/// solve stops on a sliver some 1e5 times too long, `T` 5e-14 to 7e-14
-/// short, from which the finish does not converge, while from here it
-/// does. `None` for data far from colinear, or a 1-D law without a
-/// switch.
-fn colinear_start(wx: f64, z: [f64; 2], p: [f64; 2]) -> Option<(Complex<f64>, [f64; 2])> {
-    if !(z[1].abs() < tolerances::COLINEAR_START_BELOW * z[0].abs()) {
+/// units) from the 1-D law of its part along `w`, formed in double-double
+/// ([`one_d::solve_dd`]): `v = T1 u_final` and `Re P = -T1 / s1`, whose
+/// line turns the control where the bang-bang law switches, and a second
+/// choice of `Im P` beside the f64 solution's: `-z_perp / (u_final s1)`,
+/// the perpendicular velocity spread over the switch's time-to-go. The f64
+/// solution's is tried first: a few ulps from the curve only the estimate
+/// converges, while at `1e-13` from it with `z_perp` near `1e-10 z_along`
+/// the estimate leads a fifth of the time to a root that is not optimal
+/// (`T` outside the bounds) and the f64 solution's does not.
+///
+/// Next to the 1-D switching curve the f64 solve misleads twice. Below
+/// the curve the optimal turn is a sliver at the start of the move that
+/// moves `T` by its length squared, so the state equations barely see it:
+/// the f64 solve stops on a sliver some 1e5 times too long, `T` 5e-14 to
+/// 7e-14 short. And within a few ulps of the curve, the f64 reduction
+/// (`z_along^2/2 - w_x` from rounded components) can put the data on the
+/// other side of the curve than the 3-D data given lie (checked in exact
+/// rational arithmetic): the f64 solution then turns at the wrong end of
+/// the move, `T` off by up to 3e-10, and neither its `P` nor its `Im P` is
+/// a start from which the finish converges. The side taken here is that of
+/// the double-double reduction; a switch that falls within rounding of the
+/// start (`s1` rounded above `T1`) is taken at the start. `None` for data
+/// far from colinear, or a 1-D law without a switch.
+fn colinear_start(data: &precise::Data) -> Option<(Complex<f64>, f64, f64)> {
+    let [z1, zp] = data.z.map(|x| x.hi);
+    if !(zp.abs() < tolerances::COLINEAR_START_BELOW * z1.abs()) {
         return None;
     }
-    let b = one_d::solve(wx, z[0]);
-    (b.s1 > 0.0 && b.s1 < b.t_final && p[1].is_finite()).then(|| {
-        (
-            Complex::new(b.t_final * b.u_final, 0.0),
-            [-b.t_final / b.s1, p[1]],
-        )
-    })
+    let b = one_d::solve_dd(data.wx, data.z[0]);
+    let s1 = b.s1.min(b.t_final);
+    let (p, im) = (-b.t_final / s1, -zp / (b.u_final * s1));
+    (s1 > 0.0 && p.is_finite()).then(|| (Complex::new(b.t_final * b.u_final, 0.0), p, im))
 }
 
 /// [`solve`] in the units of `scale`, where `rbar` and the time scale are
@@ -611,8 +623,11 @@ fn solve_scaled<const N: usize>(
                 let (ws, zs) = scaled();
                 if let Some(q) = precise_data(&ws, &zs, rbar, z[1]).and_then(|data| {
                     precise::polish(data, start.0, start.1).or_else(|| {
-                        let (v, p) = colinear_start(w[0], z, start.1)?;
-                        precise::polish(data, v, p)
+                        let (v, p, im) = colinear_start(&data)?;
+                        [start.1[1], im]
+                            .into_iter()
+                            .filter(|im| im.is_finite())
+                            .find_map(|im| precise::polish(data, v, [p, im]))
                     })
                 }) {
                     if q.t.is_finite() && q.t > 0.0 {

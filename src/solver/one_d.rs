@@ -48,6 +48,21 @@ pub fn solve_bound(x: f64, v: f64, rbar: f64) -> BangBang {
     finish(v, m, q, rbar)
 }
 
+/// [`solve`] on data given in double-double (`rbar = 1`): the side of the
+/// switching curve and the radicand are formed from `x` and `v` as given,
+/// so data whose f64 rounding would move them across the curve keep their
+/// own side.
+pub(crate) fn solve_dd(x: Dd, v: Dd) -> BangBang {
+    let half_v2 = (v * v).scale(0.5);
+    let side = if v.hi >= 0.0 {
+        x + half_v2
+    } else {
+        x - half_v2
+    };
+    let m = if side.hi >= 0.0 { 1.0 } else { -1.0 };
+    finish(v.value(), m, (half_v2 + x.scale(m)).value(), 1.0)
+}
+
 /// The bang-bang law from the mirrored radicand `q = v^2/2 + m rbar x`
 /// (`m` the side of the switching curve).
 fn finish(v: f64, m: f64, q: f64, rbar: f64) -> BangBang {
