@@ -306,55 +306,87 @@ fn below_the_switching_curve_the_starting_sliver_is_found() {
     }
 }
 
+/// The minimum time of 3-D data is bracketed by its projection on the line
+/// of `w0` and a feasible motion: the 1-D law of the projection (time `t1`,
+/// the part across drifting at `zp`, `|zp| t1` away), then the 1-D law of
+/// the part across alone. That second leg starts moving away at `zp` from
+/// `x = |zp| t1`, so takes `zp/rbar + 2 sqrt(zp^2/(2 rbar^2) + x/rbar)`.
+/// On the switching curve the first leg brakes at the full bound from the
+/// start, so the part across gains nothing until it ends, and the minimum
+/// time is `t1 + 2 sqrt(|zp| t1/rbar)` to first order: the square root of
+/// the velocity across, not the velocity across.
+fn bracket(w0: &Vector3<f64>, z0: &Vector3<f64>, rbar: f64) -> (f64, f64) {
+    let t1 = reference(w0, z0, rbar);
+    let zp = (z0 - w0 * (w0.dot(z0) / w0.norm_squared())).norm();
+    let x = zp * t1;
+    (
+        t1,
+        t1 + zp / rbar + 2.0 * (zp * zp / (2.0 * rbar * rbar) + x / rbar).sqrt(),
+    )
+}
+
 /// 3-D data on the 1-D switching curve to within rounding, `1e-15` to
 /// `1e-14` off colinear: the f64 reduction of such data (`z_along^2/2 -
 /// w_x` from rounded components) can fall on the other side of the curve
 /// than the data given, and a finish started there turned the control at
-/// the wrong end of the move (`T` off by up to 3e-10, the trajectory not
-/// starting at the initial state). Every solve verifies, and `T` is the
-/// 1-D time of the exact data's projection to 1e-12 (the perpendicular
-/// velocity moves it by less).
+/// the wrong end of the move (the motion missing the initial state by up
+/// to 2.7e-10 of the move's scale). Every solve but the crawling few
+/// verifies, and its `T` lies in the bracket above.
 #[test]
 fn within_an_ulp_of_the_curve_the_side_is_the_data_s_own() {
     let mut g = SplitMix64::new(7);
     let rbar = 1.5;
-    let (mut worst, mut failed) = (0.0f64, Vec::new());
+    let (mut failed, mut worst_above) = (Vec::new(), 0.0f64);
     for across in [1e-15, 3e-15, 1e-14] {
         for _ in 0..1000 {
-            let d = unit3(&mut g);
-            let p0 = unit3(&mut g);
-            let p = (p0 - d * p0.dot(&d)).normalize();
-            let x = 10f64.powf(g.uniform(-1.0, 1.0));
-            let speed = (2.0 * rbar * x).sqrt();
-            let side = if g.uniform(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 };
-            let (w0, z0) = (
-                d * x,
-                -d * speed + p * (side * speed * across * g.uniform(0.5, 1.0)),
-            );
+            let (w0, z0) = on_the_curve(&mut g, rbar, across);
             let s = tangent::solve(&w0, &z0, rbar).unwrap();
             if tangent::verify::verify(&s).check().is_err() {
                 failed.push((w0, z0));
                 continue;
             }
-            let t = reference(&w0, &z0, rbar);
-            worst = worst.max(((s.t_final() - t) / t).abs());
+            let (lo, hi) = bracket(&w0, &z0, rbar);
+            let t = s.t_final();
+            assert!(
+                t >= lo * (1.0 - 1e-13) && t <= hi * (1.0 + 1e-13),
+                "{t} not in [{lo}, {hi}]"
+            );
+            worst_above = worst_above.max((t - lo) / (hi - lo));
         }
     }
     eprintln!(
-        "{} of 3000 fail verification, worst relative error {worst:.1e}",
+        "{} of 3000 fail verification; T reaches {worst_above:.2} of the way to the feasible bound",
         failed.len()
     );
-    assert!(worst <= 1e-12, "{worst:e}");
-    // Two in 3000 still stop short (issue 12): Newton on the state
+    // One in 3000 still stops short (issue 12): Newton on the state
     // equations crawls there (a residual of 4e-17 that shrinks by a tenth a
-    // step), and the f64 solution is kept.
-    assert!(failed.len() <= 3, "{failed:?}");
+    // step), and the f64 solution is kept. The README states both figures.
+    assert!(failed.len() <= 1, "{failed:?}");
+    assert!(worst_above <= 0.5, "{worst_above}");
 }
 
-/// Cases of the class above, each checked against the 1-D time of its
-/// exact projection and the 448-bit continuation of `tests/common/mp`.
+/// Data with the velocity along `w0` at the switching speed and a velocity
+/// across of `across` (a half to one times that) of it, in a random 3-D
+/// direction.
+fn on_the_curve(g: &mut SplitMix64, rbar: f64, across: f64) -> (Vector3<f64>, Vector3<f64>) {
+    let d = unit3(g);
+    let p0 = unit3(g);
+    let p = (p0 - d * p0.dot(&d)).normalize();
+    let x = 10f64.powf(g.uniform(-1.0, 1.0));
+    let speed = (2.0 * rbar * x).sqrt();
+    let side = if g.uniform(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 };
+    (
+        d * x,
+        -d * speed + p * (side * speed * across * g.uniform(0.5, 1.0)),
+    )
+}
+
+/// Two cases of that class that turned at the wrong end before the 1-D
+/// start was taken from the double-double data: both verify now and lie in
+/// the bracket. (The 448-bit continuation of `tests/common/mp` does not
+/// follow the path on either, so there is no third reference.)
 #[test]
-fn the_wrong_side_cases_are_exact() {
+fn the_wrong_side_cases_verify() {
     for (w0, z0) in [
         (
             [0.3598035815417007, -0.2553685838823571, 0.18642088522523426],
@@ -362,18 +394,22 @@ fn the_wrong_side_cases_are_exact() {
         ),
         (
             [0.14881102197651805, -0.1803679252705298, 0.4206666146317388],
-            [-0.37152959248535666, 0.45031625267492087, -1.0502588708179823],
+            [
+                -0.37152959248535666,
+                0.45031625267492087,
+                -1.0502588708179823,
+            ],
         ),
     ] {
         let (w, z) = (Vector3::from(w0), Vector3::from(z0));
         let s = tangent::solve(&w, &z, 1.5).unwrap();
-        assert!(tangent::verify::verify(&s).check().is_ok(), "{w0:?}");
-        let t1 = reference(&w, &z, 1.5);
-        assert!(((s.t_final() - t1) / t1).abs() <= 1e-12, "{} vs {t1}", s.t_final());
-        let data = common::mp::reduce_exact(w0, z0, 1.5);
-        let (t, res) = common::mp::time_continued_exact(data).expect("448-bit continuation");
-        assert!(res < 1e-100, "448-bit residual {res:e}");
-        let t = common::mp::to_f64(&t);
-        assert!(((s.t_final() - t) / t).abs() <= 1e-12, "{} vs {t}", s.t_final());
+        let check = tangent::verify::verify(&s).check();
+        assert!(check.is_ok(), "{w0:?}: {check:?}");
+        let (lo, hi) = bracket(&w, &z, 1.5);
+        let t = s.t_final();
+        assert!(
+            t >= lo * (1.0 - 1e-13) && t <= hi * (1.0 + 1e-13),
+            "{t} not in [{lo}, {hi}]"
+        );
     }
 }

@@ -277,7 +277,7 @@ fn next_to_the_switching_curve_in_3d_the_bounds_are_tight_and_hold() {
         let s = solve(&w0, &z0, 1.0).unwrap();
         let t = s.t_final();
         // The 448-bit reference on the data reduced in 448 bits.
-        let (tm, res) = common::mp::time_continued_exact(common::mp::reduce_exact(w, z, 1.0))
+        let (tm, res) = common::mp::time_continued_exact(common::mp::reduce_exact(w, z))
             .expect("448-bit continuation");
         assert!(res < 1e-100, "448-bit residual {res:e}");
         let tm = common::mp::to_f64(&tm);

@@ -168,6 +168,35 @@ mod tests {
         }
     }
 
+    /// `x = 1/2` and `v = -1` lie on the switching curve in f64; a
+    /// low part of `±1e-20` in `x` puts the data on one side or the other,
+    /// and `solve_dd` takes the side the low part says, as `solve` does on
+    /// data an ulp either way: above the curve the law brakes to the end
+    /// (`u_final = +1`, switch at the start), below it accelerates at the
+    /// end (`u_final = -1`, the switch at `T`).
+    #[test]
+    fn solve_dd_takes_the_side_of_the_low_part() {
+        let v = Dd { hi: -1.0, lo: 0.0 };
+        let above = solve_dd(Dd { hi: 0.5, lo: 1e-20 }, v);
+        let below = solve_dd(
+            Dd {
+                hi: 0.5,
+                lo: -1e-20,
+            },
+            v,
+        );
+        let ulp_above = solve(0.5 + f64::EPSILON / 2.0, -1.0);
+        let ulp_below = solve(0.5 - f64::EPSILON / 4.0, -1.0);
+        assert_eq!(above.u_final, ulp_above.u_final, "{above:?} {ulp_above:?}");
+        assert_eq!(below.u_final, ulp_below.u_final, "{below:?} {ulp_below:?}");
+        assert_ne!(above.u_final, below.u_final);
+        assert_eq!(above.s1, above.t_final, "{above:?}");
+        assert!(below.s1 < 1e-9, "{below:?}");
+        for b in [above, below] {
+            assert!((b.t_final - 1.0).abs() < 1e-7, "{b:?}");
+        }
+    }
+
     #[test]
     fn paper_row_alpha_zero() {
         // Table I, alpha = 0: x = sqrt(325), v = -sqrt(17), T = 6.1779, switch at 1.027.

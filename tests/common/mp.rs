@@ -217,16 +217,14 @@ pub fn time_continued(wx: f64, z1: f64, zp: f64) -> Option<(F, f64)> {
 }
 
 /// The planar data `(|w0|, z0 . w0 / |w0|, |z0 - z1 w0/|w0||)` of 3-D data
-/// in the units where the bound is 1 (`w0 / rbar`, `z0 / rbar`, which
-/// leaves `T` unchanged), reduced in 448 bits.
-pub fn reduce_exact(w0: [f64; 3], z0: [f64; 3], rbar: f64) -> [F; 3] {
+/// (rbar = 1), reduced in 448 bits.
+pub fn reduce_exact(w0: [f64; 3], z0: [f64; 3]) -> [F; 3] {
     let dot =
         |a: [f64; 3], b: [f64; 3]| (0..3).fold(f(0.0), |s, i| add(&s, &mul(&f(a[i]), &f(b[i]))));
-    let r = f(rbar);
     let wx = sqrt(&dot(w0, w0));
     let z1 = div(&dot(w0, z0), &wx);
     let zp = sqrt(&sub(&dot(z0, z0), &mul(&z1, &z1)));
-    [div(&wx, &r), div(&z1, &r), div(&zp, &r)]
+    [wx, z1, zp]
 }
 
 /// [`time_continued`] on data given in 448 bits (`zp > 0`).
