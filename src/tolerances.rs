@@ -56,6 +56,15 @@ pub const PRECISE_STATE_ACCEPTED: f64 = 1e-26;
 /// there, and the reference certifies its `T`.
 pub const PRECISE_STATE_CLOSE: f64 = 1e-20;
 
+/// When nothing else of the double-double finish is taken, the lowest
+/// state residual its Newton runs reached without converging is still
+/// taken below this, under f64's own resolution of the state equations:
+/// on 3-D data within rounding of the 1-D switching curve, 1e-14 off
+/// colinear, Newton crawls there (by a tenth a step from about 4e-17)
+/// while the f64 solution it would otherwise keep misses the data by some
+/// 1e-10.
+pub const PRECISE_STATE_CRAWLED: f64 = 1e-16;
+
 /// A costate slope `P = (p1, p2)` is near bang-bang when `p2^2` is below
 /// this times `|P|^2` (the costate line passes within `sqrt` of this of the
 /// origin, relative): there the moments curve sharply in `P`, Newton's last

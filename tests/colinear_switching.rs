@@ -330,8 +330,8 @@ fn bracket(w0: &Vector3<f64>, z0: &Vector3<f64>, rbar: f64) -> (f64, f64) {
 /// w_x` from rounded components) can fall on the other side of the curve
 /// than the data given, and a finish started there turned the control at
 /// the wrong end of the move (the motion missing the initial state by up
-/// to 2.7e-10 of the move's scale). Every solve but the crawling few
-/// verifies, and its `T` lies in the bracket above.
+/// to 2.7e-10 of the move's scale). Every solve verifies, and its `T` lies
+/// in the bracket above.
 #[test]
 fn within_an_ulp_of_the_curve_the_side_is_the_data_s_own() {
     let mut g = SplitMix64::new(7);
@@ -358,11 +358,13 @@ fn within_an_ulp_of_the_curve_the_side_is_the_data_s_own() {
         "{} of 3000 fail verification; T reaches {worst_above:.2} of the way to the feasible bound",
         failed.len()
     );
-    // One in 3000 still stops short (issue 12): Newton on the state
-    // equations crawls there (a residual of 4e-17 that shrinks by a tenth a
-    // step), and the f64 solution is kept. The README states both figures.
-    assert!(failed.len() <= 1, "{failed:?}");
-    assert!(worst_above <= 0.5, "{worst_above}");
+    // Where Newton on the state equations crawls (a residual of 4e-17 that
+    // shrinks by a tenth a step), its result is taken over the f64
+    // solution, which misses the data by some 1e-10
+    // (`tolerances::PRECISE_STATE_CRAWLED`). The README states both
+    // figures.
+    assert!(failed.is_empty(), "{failed:?}");
+    assert!(worst_above <= 0.25, "{worst_above}");
 }
 
 /// Data with the velocity along `w0` at the switching speed and a velocity

@@ -270,7 +270,7 @@ const SHAPE_CONVERGED_ROUNDINGS: f64 = 256.0;
 
 use crate::tolerances::{
     PRECISE_STATE_ACCEPTED as STATE_ACCEPTED, PRECISE_STATE_CLOSE as STATE_CLOSE,
-    PRECISE_STATE_CONVERGED as STATE_CONVERGED,
+    PRECISE_STATE_CONVERGED as STATE_CONVERGED, PRECISE_STATE_CRAWLED as STATE_CRAWLED,
 };
 
 /// A Newton iteration in double-double on unknowns `x`: `eval(x)` returns
@@ -330,18 +330,31 @@ pub(crate) struct Data {
 /// four state equations in `(v, 1/P)` where its state residual is above
 /// [`crate::tolerances::PRECISE_STATE_ACCEPTED`]; if none is finished, the
 /// state equations from `(v, P)`, then [`continued`], then the first shape
-/// solution within [`crate::tolerances::PRECISE_STATE_CLOSE`]. `None` when
+/// solution within [`crate::tolerances::PRECISE_STATE_CLOSE`], then the
+/// lowest residual the state equations reached without converging, within
+/// [`crate::tolerances::PRECISE_STATE_CRAWLED`]. `None` when
 /// nothing reaches its acceptance (or the closed forms do not apply:
 /// `|P| < 1/4`, or the costate line through the origin); the caller keeps
 /// its f64 solution then.
 pub(crate) fn polish(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
     let mut close = None;
+    // The lowest residual the state equations reached without converging.
+    let mut crawled: Option<(Polished, f64)> = None;
+    let mut keep = |(r, rn): (Polished, f64)| {
+        if rn <= STATE_CONVERGED {
+            return Some(r);
+        }
+        if crawled.is_none_or(|(_, best)| rn < best) {
+            crawled = Some((r, rn));
+        }
+        None
+    };
     for start in [p, [-p[0], -p[1]]] {
         if let Some((q, residual)) = polish_shape(data, start) {
             if residual <= STATE_ACCEPTED {
                 return Some(q);
             }
-            if let Some(r) = polish_state(data, q.v, q.p) {
+            if let Some(r) = polish_state(data, q.v, q.p).and_then(&mut keep) {
                 return Some(r);
             }
             if residual <= STATE_CLOSE && close.is_none() {
@@ -350,8 +363,14 @@ pub(crate) fn polish(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
         }
     }
     polish_state(data, v, p)
+        .and_then(&mut keep)
         .or_else(|| continued(data))
         .or(close)
+        .or_else(|| {
+            crawled
+                .filter(|&(_, rn)| rn <= STATE_CRAWLED)
+                .map(|(r, _)| r)
+        })
 }
 
 fn finish(v: Cd, p: [Dd; 2]) -> Polished {
@@ -561,7 +580,7 @@ fn inverse(c: [Dd; 2]) -> [Dd; 2] {
 /// the solutions that trouble the shape equations have the control's turn
 /// at `sigma ~ 1/|P|`, a sliver at the end of the move, and the moments are
 /// smooth in `q` there, but not in `P`.
-fn polish_state(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
+fn polish_state(data: Data, v: Complex<f64>, p: V2) -> Option<(Polished, f64)> {
     let inv_scale = 1.0 / data_scale(data)?;
     let eval = |(v, q): (Cd, [Dd; 2])| {
         let p = inverse(q);
@@ -584,7 +603,7 @@ fn polish_state(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
         inverse([Dd::from(p[0]), Dd::from(p[1])]),
     );
     let ((v, q), rn) = newton(start, eval, step_vq, STATE_CONVERGED)?;
-    (rn <= STATE_CONVERGED).then(|| finish(v, inverse(q)))
+    Some((finish(v, inverse(q)), rn))
 }
 
 /// Data whose perpendicular velocity is below this fraction of the velocity
