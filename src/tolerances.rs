@@ -61,8 +61,8 @@ pub const PRECISE_STATE_CLOSE: f64 = 1e-20;
 /// taken below this, under f64's own resolution of the state equations:
 /// on 3-D data within rounding of the 1-D switching curve, 1e-14 off
 /// colinear, Newton crawls there (by a tenth a step from about 4e-17)
-/// while the f64 solution it would otherwise keep misses the data by some
-/// 1e-10.
+/// while the f64 solution it would otherwise keep misses the data by 3e-11
+/// to 8e-11 of the move's scale.
 pub const PRECISE_STATE_CRAWLED: f64 = 1e-16;
 
 /// A costate slope `P = (p1, p2)` is near bang-bang when `p2^2` is below

@@ -360,7 +360,7 @@ fn within_an_ulp_of_the_curve_the_side_is_the_data_s_own() {
     );
     // Where Newton on the state equations crawls (a residual of 4e-17 that
     // shrinks by a tenth a step), its result is taken over the f64
-    // solution, which misses the data by some 1e-10
+    // solution, which misses the data by 3e-11 to 8e-11
     // (`tolerances::PRECISE_STATE_CRAWLED`). The README states both
     // figures.
     assert!(failed.is_empty(), "{failed:?}");
