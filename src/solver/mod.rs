@@ -472,8 +472,10 @@ fn precise_data<const N: usize>(
 
 /// A start for the double-double finish of planar data next to colinear
 /// (`|z_perp| <` [`tolerances::COLINEAR_START_BELOW`] `|z_along|`, scaled
-/// units) from the 1-D law of its part along `w`, formed in double-double
-/// ([`one_d::solve_dd`]): `v = T1 u_final` and `Re P = -T1 / s1`, whose
+/// units) from the 1-D law of its part along `w`, its side of the
+/// switching curve formed from the components in double-double
+/// ([`one_d::solve_colinear`] on the scaled `w0`, `z0`, as for colinear
+/// data): `v = T1 u_final` and `Re P = -T1 / s1`, whose
 /// line turns the control where the bang-bang law switches, and a second
 /// choice of `Im P` beside the f64 solution's: `-z_perp / (u_final s1)`,
 /// the perpendicular velocity spread over the switch's time-to-go. The f64
@@ -492,15 +494,19 @@ fn precise_data<const N: usize>(
 /// rational arithmetic): the f64 solution then turns at the wrong end of
 /// the move, `T` off by up to 3e-10, and neither its `P` nor its `Im P` is
 /// a start from which the finish converges. The side taken here is that of
-/// the double-double reduction; a switch that falls within rounding of the
+/// the components; a switch that falls within rounding of the
 /// start (`s1` rounded above `T1`) is taken at the start. `None` for data
 /// far from colinear, or a 1-D law without a switch.
-fn colinear_start(data: &precise::Data) -> Option<(Complex<f64>, f64, f64)> {
-    let [z1, zp] = data.z.map(|x| x.hi);
+fn colinear_start<const N: usize>(
+    ws: &SVector<f64, N>,
+    zs: &SVector<f64, N>,
+    rbar: f64,
+    [z1, zp]: [f64; 2],
+) -> Option<(Complex<f64>, f64, f64)> {
     if !(zp.abs() < tolerances::COLINEAR_START_BELOW * z1.abs()) {
         return None;
     }
-    let b = one_d::solve_dd(data.wx, data.z[0]);
+    let b = one_d::solve_colinear(ws.as_slice(), zs.as_slice(), rbar);
     let s1 = b.s1.min(b.t_final);
     let (p, im) = (-b.t_final / s1, -zp / (b.u_final * s1));
     (s1 > 0.0 && p.is_finite()).then(|| (Complex::new(b.t_final * b.u_final, 0.0), p, im))
@@ -623,7 +629,7 @@ fn solve_scaled<const N: usize>(
                 let (ws, zs) = scaled();
                 if let Some(q) = precise_data(&ws, &zs, rbar, z[1]).and_then(|data| {
                     precise::polish(data, start.0, start.1).or_else(|| {
-                        let (v, p, im) = colinear_start(&data)?;
+                        let (v, p, im) = colinear_start(&ws, &zs, rbar, z)?;
                         [start.1[1], im]
                             .into_iter()
                             .filter(|im| im.is_finite())

@@ -48,21 +48,6 @@ pub fn solve_bound(x: f64, v: f64, rbar: f64) -> BangBang {
     finish(v, m, q, rbar)
 }
 
-/// [`solve`] on data given in double-double (`rbar = 1`): the side of the
-/// switching curve and the radicand are formed from `x` and `v` as given,
-/// so data whose f64 rounding would move them across the curve keep their
-/// own side.
-pub(crate) fn solve_dd(x: Dd, v: Dd) -> BangBang {
-    let half_v2 = (v * v).scale(0.5);
-    let side = if v.hi >= 0.0 {
-        x + half_v2
-    } else {
-        x - half_v2
-    };
-    let m = if side.hi >= 0.0 { 1.0 } else { -1.0 };
-    finish(v.value(), m, (half_v2 + x.scale(m)).value(), 1.0)
-}
-
 /// The bang-bang law from the mirrored radicand `q = v^2/2 + m rbar x`
 /// (`m` the side of the switching curve).
 fn finish(v: f64, m: f64, q: f64, rbar: f64) -> BangBang {
@@ -165,35 +150,6 @@ mod tests {
                 xf.abs() < 1e-12 && vf.abs() < 1e-12,
                 "({x}, {v}) -> ({xf}, {vf}) with {b:?}"
             );
-        }
-    }
-
-    /// `x = 1/2` and `v = -1` lie on the switching curve in f64; a
-    /// low part of `±1e-20` in `x` puts the data on one side or the other,
-    /// and `solve_dd` takes the side the low part says, as `solve` does on
-    /// data an ulp either way: above the curve the law brakes to the end
-    /// (`u_final = +1`, switch at the start), below it accelerates at the
-    /// end (`u_final = -1`, the switch at `T`).
-    #[test]
-    fn solve_dd_takes_the_side_of_the_low_part() {
-        let v = Dd { hi: -1.0, lo: 0.0 };
-        let above = solve_dd(Dd { hi: 0.5, lo: 1e-20 }, v);
-        let below = solve_dd(
-            Dd {
-                hi: 0.5,
-                lo: -1e-20,
-            },
-            v,
-        );
-        let ulp_above = solve(0.5 + f64::EPSILON / 2.0, -1.0);
-        let ulp_below = solve(0.5 - f64::EPSILON / 4.0, -1.0);
-        assert_eq!(above.u_final, ulp_above.u_final, "{above:?} {ulp_above:?}");
-        assert_eq!(below.u_final, ulp_below.u_final, "{below:?} {ulp_below:?}");
-        assert_ne!(above.u_final, below.u_final);
-        assert_eq!(above.s1, above.t_final, "{above:?}");
-        assert!(below.s1 < 1e-9, "{below:?}");
-        for b in [above, below] {
-            assert!((b.t_final - 1.0).abs() < 1e-7, "{b:?}");
         }
     }
 
