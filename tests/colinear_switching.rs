@@ -325,6 +325,19 @@ fn bracket(w0: &Vector3<f64>, z0: &Vector3<f64>, rbar: f64) -> (f64, f64) {
     )
 }
 
+/// Asserts `t` lies in [`bracket`] (with a margin of 1e-13 relative for
+/// the rounding of `t` and of the bracket's f64 arithmetic), and returns
+/// how far up it lies, 0 at the projection's time and 1 at the feasible
+/// motion's.
+fn in_bracket(w0: &Vector3<f64>, z0: &Vector3<f64>, rbar: f64, t: f64) -> f64 {
+    let (lo, hi) = bracket(w0, z0, rbar);
+    assert!(
+        t >= lo * (1.0 - 1e-13) && t <= hi * (1.0 + 1e-13),
+        "{t} not in [{lo}, {hi}] for {w0:?}, {z0:?}"
+    );
+    (t - lo) / (hi - lo)
+}
+
 /// 3-D data on the 1-D switching curve to within rounding, `1e-15` to
 /// `1e-14` off colinear: the f64 reduction of such data (`z_along^2/2 -
 /// w_x` from rounded components) can fall on the other side of the curve
@@ -345,13 +358,7 @@ fn within_an_ulp_of_the_curve_the_side_is_the_data_s_own() {
                 failed.push((w0, z0));
                 continue;
             }
-            let (lo, hi) = bracket(&w0, &z0, rbar);
-            let t = s.t_final();
-            assert!(
-                t >= lo * (1.0 - 1e-13) && t <= hi * (1.0 + 1e-13),
-                "{t} not in [{lo}, {hi}]"
-            );
-            worst_above = worst_above.max((t - lo) / (hi - lo));
+            worst_above = worst_above.max(in_bracket(&w0, &z0, rbar, s.t_final()));
         }
     }
     eprintln!(
@@ -407,11 +414,6 @@ fn the_wrong_side_cases_verify() {
         let s = tangent::solve(&w, &z, 1.5).unwrap();
         let check = tangent::verify::verify(&s).check();
         assert!(check.is_ok(), "{w0:?}: {check:?}");
-        let (lo, hi) = bracket(&w, &z, 1.5);
-        let t = s.t_final();
-        assert!(
-            t >= lo * (1.0 - 1e-13) && t <= hi * (1.0 + 1e-13),
-            "{t} not in [{lo}, {hi}]"
-        );
+        in_bracket(&w, &z, 1.5, s.t_final());
     }
 }
