@@ -16,6 +16,11 @@
 //!   of the move, or none), and the f64 solve may land on the wrong one;
 //! * then, where that leaves a state residual above rounding, on the four
 //!   state equations `z + v A(P) = 0`, `w - |v| v B(P) = 0` in `(v, 1/P)`;
+//! * then on the same equations in `(v P/|P|, 1/P)` with the moments in
+//!   closed form in `1/P` ([`full_q`]), which passes `|P| = infinity`, and
+//!   in `(v, P)` with a power series for the moments at `|P| < 1/4`
+//!   ([`full_small`]), which passes `P = 0`, both by Newton steps judged by
+//!   their corrections rather than the residual ([`newton_natural`]);
 //! * where neither converges a little off colinear, by continuation in the
 //!   perpendicular velocity from data where they do ([`continued`]), on the
 //!   state equations with the moments in closed form in `1/P`
@@ -329,13 +334,15 @@ pub(crate) struct Data {
 /// (`v` eliminated) from `P` and from `-P`, each result finished on the
 /// four state equations in `(v, 1/P)` where its state residual is above
 /// [`crate::tolerances::PRECISE_STATE_ACCEPTED`]; if none is finished, the
-/// state equations from `(v, P)`, then [`continued`], then the first shape
+/// state equations from `(v, P)` in `(v, 1/P)`, then in `(v P/|P|, 1/P)`
+/// ([`polish_state_q`]) and in `(v, P)` itself ([`polish_state_p`]), then
+/// [`continued`], then the first shape
 /// solution within [`crate::tolerances::PRECISE_STATE_CLOSE`], then the
 /// lowest residual the state equations reached without converging, within
 /// [`crate::tolerances::PRECISE_STATE_CRAWLED`]. `None` when
-/// nothing reaches its acceptance (or the closed forms do not apply:
-/// `|P| < 1/4`, or the costate line through the origin); the caller keeps
-/// its f64 solution then.
+/// nothing reaches its acceptance (or the closed forms do not apply: the
+/// costate line through the origin); the caller keeps its f64 solution
+/// then.
 pub(crate) fn polish(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
     let mut close = None;
     // The lowest residual the state equations reached without converging.
@@ -364,6 +371,8 @@ pub(crate) fn polish(data: Data, v: Complex<f64>, p: V2) -> Option<Polished> {
     }
     polish_state(data, v, p)
         .and_then(&mut keep)
+        .or_else(|| polish_state_q(data, v, p).and_then(&mut keep))
+        .or_else(|| polish_state_p(data, v, p).and_then(&mut keep))
         .or_else(|| continued(data))
         .or(close)
         .or_else(|| {
@@ -604,6 +613,166 @@ fn polish_state(data: Data, v: Complex<f64>, p: V2) -> Option<(Polished, f64)> {
     );
     let ((v, q), rn) = newton(start, eval, step_vq, STATE_CONVERGED)?;
     Some((finish(v, inverse(q)), rn))
+}
+
+/// Newton on the four state equations in `(v P/|P|, 1/P)` with the
+/// moments of [`full_q`], smooth through `|P| = infinity`, steps damped as
+/// in [`newton_natural`]: next to the 1-D switching curve the solution's
+/// turn can move from a sliver at the end of the move to none, `Re(1/P)`
+/// through 0, which [`polish_state`]'s coordinates (the moments in `P`)
+/// cannot follow. The result and its residual.
+fn polish_state_q(data: Data, v: Complex<f64>, p: V2) -> Option<(Polished, f64)> {
+    let inv_scale = 1.0 / data_scale(data)?;
+    let pd = Cd {
+        re: Dd::from(p[0]),
+        im: Dd::from(p[1]),
+    };
+    let v = Cd {
+        re: Dd::from(v.re),
+        im: Dd::from(v.im),
+    }
+    .mul(pd.unit());
+    let start = (v, inverse([pd.re, pd.im]));
+    let ((v, q), rn) =
+        newton_natural(start, |(v, q)| Some(state(data, v, &full_q(q)?, inv_scale)))?;
+    // v = v' Q/|Q|, P = 1/Q.
+    let v = v.mul(Cd { re: q[0], im: q[1] }.unit());
+    Some((finish(v, inverse(q)), rn))
+}
+
+/// Newton on four equations in `(v, x)` (`x` complex), `eval` giving the
+/// residual and its Jacobian, with a step taken when it passes the natural
+/// monotonicity test (Deuflhard): the next Newton correction, formed with
+/// this step's Jacobian, shorter than this one by `1 - lambda/4`. The
+/// residual's own norm mixes equations of very different sensitivity
+/// there: below the 1-D switching curve, where the turn lies before the
+/// start, `Re P` moves the velocity and position along `w` only through
+/// the square of the tilt, about `z_perp^2`, while a step in it changes
+/// those across by `z_perp` times its own square. Residual-decrease
+/// damping then halves the steps to nothing and crawls at 1e-16; the
+/// Newton corrections themselves are affine invariant and shrink as they
+/// should. The last point and its residual's size.
+fn newton_natural(
+    start: (Cd, [Dd; 2]),
+    eval: impl Fn((Cd, [Dd; 2])) -> Option<([Dd; 4], [[Dd; 4]; 4])>,
+) -> Option<((Cd, [Dd; 2]), f64)> {
+    let norm = |x: &[Dd; 4]| x.iter().map(|x| x.hi * x.hi).sum::<f64>().sqrt();
+    let correction = |jac: [[Dd; 4]; 4], r: &[Dd; 4]| solve4(jac, [-r[0], -r[1], -r[2], -r[3]]);
+    let mut x = start;
+    let (mut r, mut jac) = eval(x)?;
+    for _ in 0..MAX_STEPS {
+        if norm(&r) <= STATE_CONVERGED {
+            break;
+        }
+        let Some(dx) = correction(jac, &r) else {
+            break;
+        };
+        let size = norm(&dx);
+        let mut lambda = 1.0;
+        let mut next = None;
+        for _ in 0..MAX_HALVINGS {
+            let trial = step_vq(x, &dx, lambda);
+            if let Some((rt, jt)) = eval(trial) {
+                let shorter = correction(jac, &rt).map(|d| norm(&d));
+                if shorter.is_some_and(|n| n < (1.0 - lambda / 4.0) * size) {
+                    next = Some((trial, rt, jt));
+                    break;
+                }
+            }
+            lambda *= 0.5;
+        }
+        let Some(n) = next else {
+            break;
+        };
+        (x, r, jac) = n;
+    }
+    Some((x, norm(&r)))
+}
+
+/// Newton on the four state equations in `(v, P)` itself, with the moments
+/// of [`full_small`] for `|P| < 1/4` and of [`full`] beyond, steps damped
+/// as in [`newton_natural`]: next to the 1-D switching curve, below
+/// it, the solution's `P` can lie at or across `P = 0` (no turn, the
+/// control's tilt spread over the move), which `1/P` cannot pass. The
+/// result and its residual.
+fn polish_state_p(data: Data, v: Complex<f64>, p: V2) -> Option<(Polished, f64)> {
+    let inv_scale = 1.0 / data_scale(data)?;
+    let moments = |p: [Dd; 2]| {
+        if (p[0] * p[0] + p[1] * p[1]).hi < SMALL_P * SMALL_P {
+            full_small(p)
+        } else {
+            full(p)
+        }
+    };
+    let start = (
+        Cd {
+            re: Dd::from(v.re),
+            im: Dd::from(v.im),
+        },
+        [Dd::from(p[0]), Dd::from(p[1])],
+    );
+    let ((v, p), rn) = newton_natural(start, |(v, p)| {
+        Some(state(data, v, &moments(p)?, inv_scale))
+    })?;
+    Some((finish(v, p), rn))
+}
+
+/// Terms at most of the series of [`full_small`]: at `|P| < 1/4` they
+/// fall by 4 each, below double-double's rounding of the sum after 56.
+const SMALL_P_TERMS: usize = 64;
+
+/// `A`, `B` and their derivatives in `P` for `|P| < 1/4`, in double-double
+/// from the power series in `s` of `u = (1 + P s) g^(-1/2)`, `g = 1 + 2 a s
+/// + m s^2` (`a = Re P`, `m = |P|^2`), whose radius `1/|P|` exceeds 4:
+/// `g^(-1/2) = sum f_k s^k` with `f_0 = 1`, `f_(n+1) = -((2n + 1) a f_n + n
+/// m f_(n-1)) / (n + 1)` (from `2 g f' = -g' f`), differentiated in `a` and
+/// `m` term by term; `A = sum u_k / (k + 1)`, `B = sum u_k / ((k + 1)(k +
+/// 2))`. `None` for `|P| >= 1/4` or non-finite `P`.
+fn full_small(p: [Dd; 2]) -> Option<Full> {
+    let (a, b) = (p[0], p[1]);
+    let m = a * a + b * b;
+    if !(m.hi < SMALL_P * SMALL_P) {
+        return None;
+    }
+    let mut out = Full {
+        a: [Dd::ZERO; 2],
+        b: [Dd::ZERO; 2],
+        da: [[Dd::ZERO; 2]; 2],
+        db: [[Dd::ZERO; 2]; 2],
+    };
+    // f_k, df_k/da, df_k/dm, and the same for k - 1.
+    let (mut f, mut fa, mut fm) = (Dd::ONE, Dd::ZERO, Dd::ZERO);
+    let (mut f1, mut fa1, mut fm1) = (Dd::ZERO, Dd::ZERO, Dd::ZERO);
+    for k in 0..SMALL_P_TERMS {
+        // u_k = f_k + P f_(k-1); its derivatives in (Re P, Im P), with
+        // d/dRe P = d/da + 2a d/dm and d/dIm P = 2b d/dm.
+        let (dr, dr1) = (fa + (a * fm).scale(2.0), fa1 + (a * fm1).scale(2.0));
+        let (di, di1) = ((b * fm).scale(2.0), (b * fm1).scale(2.0));
+        let u = [f + a * f1, b * f1];
+        let du = [[dr + f1 + a * dr1, di + a * di1], [b * dr1, f1 + b * di1]];
+        let k1 = (k + 1) as f64;
+        let (wa, wb) = (Dd::ONE / Dd::from(k1), Dd::ONE / Dd::from(k1 * (k1 + 1.0)));
+        for i in 0..2 {
+            out.a[i] = out.a[i] + u[i] * wa;
+            out.b[i] = out.b[i] + u[i] * wb;
+            for j in 0..2 {
+                out.da[i][j] = out.da[i][j] + du[i][j] * wa;
+                out.db[i][j] = out.db[i][j] + du[i][j] * wb;
+            }
+        }
+        if f.hi.abs() + f1.hi.abs() < 1e-34 && k > 2 {
+            break;
+        }
+        let n = k as f64;
+        let c = Dd::from(2.0 * n + 1.0);
+        let (nd, n1) = (Dd::from(n), Dd::from(n + 1.0));
+        let next = -((c * a * f + nd * m * f1) / n1);
+        let next_a = -((c * (f + a * fa) + nd * m * fa1) / n1);
+        let next_m = -((c * a * fm + nd * (f1 + m * fm1)) / n1);
+        (f1, fa1, fm1) = (f, fa, fm);
+        (f, fa, fm) = (next, next_a, next_m);
+    }
+    Some(out)
 }
 
 /// Data whose perpendicular velocity is below this fraction of the velocity
@@ -897,12 +1066,42 @@ mod tests {
         }
     }
 
-    #[test]
+    /// Sixth-order central differences of `moments`' A and B at step 2^-17
+    /// (exact multiples; error near 1e-29 where the moments vary on a
+    /// scale of 0.1 or more) against its derivatives, to 1e-26.
     #[allow(clippy::needless_range_loop)]
+    fn assert_derivatives(moments: fn([Dd; 2]) -> Option<Full>, p: [f64; 2]) {
+        let pd = [Dd::from(p[0]), Dd::from(p[1])];
+        let m = moments(pd).unwrap();
+        let h = 2f64.powi(-17);
+        for j in 0..2 {
+            let mut acc = [[Dd::ZERO; 2]; 2];
+            for (k, weight) in [(1.0, 45.0), (2.0, -9.0), (3.0, 1.0)] {
+                let (mut up, mut down) = (pd, pd);
+                up[j] = up[j] + Dd::from(k * h);
+                down[j] = down[j] - Dd::from(k * h);
+                let (u, d) = (moments(up).unwrap(), moments(down).unwrap());
+                for i in 0..2 {
+                    acc[0][i] = acc[0][i] + (u.a[i] - d.a[i]).scale(weight);
+                    acc[1][i] = acc[1][i] + (u.b[i] - d.b[i]).scale(weight);
+                }
+            }
+            for i in 0..2 {
+                for (which, exact) in [(0, m.da[i][j]), (1, m.db[i][j])] {
+                    let fd = acc[which][i] / Dd::from(60.0 * h);
+                    let e = (fd - exact).value().abs();
+                    let name = ["A", "B"][which];
+                    assert!(
+                        e < 1e-26,
+                        "P = {p:?}, d{name}_{i}/dP_{j}: {exact:?} against {fd:?} ({e:e})"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn derivatives_match_differences_in_double_double() {
-        // Sixth-order central differences of A and B at step 2^-17 (exact
-        // multiples; error near 1e-29 where the moments vary on a scale of
-        // 0.1 or more).
         for p in [
             [0.5, 0.3],
             [-0.6, 0.8],
@@ -911,34 +1110,51 @@ mod tests {
             [30.0, -7.0],
             [-40.0, 3.0],
         ] {
+            assert_derivatives(full, p);
+        }
+    }
+
+    /// The series for `|P| < 1/4` against quadrature (to 1e-29) and its
+    /// derivatives against differences, from `P = 0` to the edge of its
+    /// domain; and at the edge against the closed forms just beyond it.
+    #[test]
+    fn the_small_p_series_matches_quadrature_and_differences() {
+        for p in [
+            [0.0, 0.0],
+            [1e-3, -1e-9],
+            [-0.0049, -5.8e-8],
+            [0.1, 0.05],
+            [-0.2, 0.1],
+            [0.0, -0.2],
+            [-0.249, 1e-6],
+        ] {
             let pd = [Dd::from(p[0]), Dd::from(p[1])];
-            let m = full(pd).unwrap();
-            let h = 2f64.powi(-17);
-            for j in 0..2 {
-                let mut acc = [[Dd::ZERO; 2]; 2];
-                for (k, weight) in [(1.0, 45.0), (2.0, -9.0), (3.0, 1.0)] {
-                    let (mut up, mut down) = (pd, pd);
-                    up[j] = up[j] + Dd::from(k * h);
-                    down[j] = down[j] - Dd::from(k * h);
-                    let (u, d) = (full(up).unwrap(), full(down).unwrap());
-                    for i in 0..2 {
-                        acc[0][i] = acc[0][i] + (u.a[i] - d.a[i]).scale(weight);
-                        acc[1][i] = acc[1][i] + (u.b[i] - d.b[i]).scale(weight);
-                    }
-                }
-                for i in 0..2 {
-                    for (which, exact) in [(0, m.da[i][j]), (1, m.db[i][j])] {
-                        let fd = acc[which][i] / Dd::from(60.0 * h);
-                        let e = (fd - exact).value().abs();
-                        let name = ["A", "B"][which];
-                        assert!(
-                            e < 1e-26,
-                            "P = {p:?}, d{name}_{i}/dP_{j}: {exact:?} against {fd:?} ({e:e})"
-                        );
-                    }
+            let m = full_small(pd).expect("|P| < 1/4");
+            let (qa, qb) = quadrature(pd);
+            for i in 0..2 {
+                for (x, y) in [(m.a[i], qa[i]), (m.b[i], qb[i])] {
+                    let e = (x - y).value().abs();
+                    assert!(e < 1e-29, "P = {p:?}: {x:?} against {y:?} ({e:e})");
                 }
             }
+            assert_derivatives(full_small, p);
         }
+        // Across the edge |P| = 1/4 the series, stepped to first order in
+        // its derivatives, meets the closed forms (to the step's square).
+        let (inside, outside) = ([-0.2499, 0.001], [-0.2501, 0.001]);
+        let (si, fo) = (
+            full_small([Dd::from(inside[0]), Dd::from(inside[1])]).unwrap(),
+            full([Dd::from(outside[0]), Dd::from(outside[1])]).unwrap(),
+        );
+        let dp = outside[0] - inside[0];
+        for i in 0..2 {
+            let a = si.a[i].value() + si.da[i][0].value() * dp;
+            let b = si.b[i].value() + si.db[i][0].value() * dp;
+            assert!((a - fo.a[i].value()).abs() < 1e-7, "A_{i}");
+            assert!((b - fo.b[i].value()).abs() < 1e-7, "B_{i}");
+        }
+        assert!(full_small([Dd::from(0.25), Dd::ZERO]).is_none());
+        assert!(full_small([Dd::from(f64::NAN), Dd::ZERO]).is_none());
     }
 
     #[test]
