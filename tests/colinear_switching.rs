@@ -348,23 +348,7 @@ fn in_bracket(w0: &Vector3<f64>, z0: &Vector3<f64>, rbar: f64, t: f64) -> f64 {
 #[test]
 fn within_an_ulp_of_the_curve_the_side_is_the_data_s_own() {
     let mut g = SplitMix64::new(7);
-    let rbar = 1.5;
-    let (mut failed, mut worst_above) = (Vec::new(), 0.0f64);
-    for across in [1e-15, 3e-15, 1e-14] {
-        for _ in 0..1000 {
-            let (w0, z0) = on_the_curve(&mut g, rbar, across);
-            let s = tangent::solve(&w0, &z0, rbar).unwrap();
-            if tangent::verify::verify(&s).check().is_err() {
-                failed.push((w0, z0));
-                continue;
-            }
-            worst_above = worst_above.max(in_bracket(&w0, &z0, rbar, s.t_final()));
-        }
-    }
-    eprintln!(
-        "{} of 3000 fail verification; T reaches {worst_above:.2} of the way to the feasible bound",
-        failed.len()
-    );
+    let (failed, worst_above) = solve_on_the_curve(&mut g, 1.5, &[1e-15, 3e-15, 1e-14], 1000);
     // Where Newton on the state equations crawls (a residual of 4e-17 that
     // shrinks by a tenth a step), its result is taken over the f64
     // solution, which misses the data by 3e-11 to 8e-11
@@ -372,6 +356,57 @@ fn within_an_ulp_of_the_curve_the_side_is_the_data_s_own() {
     // figures.
     assert!(failed.is_empty(), "{failed:?}");
     assert!(worst_above <= 0.25, "{worst_above}");
+}
+
+/// The same with a velocity across of 1e-10 to 3e-8 of `|z0|`, where
+/// `z_perp^2` meets the data's distance from the curve, `z_along^2/2 -
+/// |w0|` (an ulp of `|w0|`, about 1e-16, and known exactly only from the
+/// components): there the control's turn moves from a sliver at the end of
+/// the move to before its start. The f64 solve of the reduced data lands
+/// on that move at its own distance, not the data's, and 63 of 15000 such
+/// cases (3000 per cell) returned `NotConverged`; the double-double finish
+/// now also starts from planar data on the components' side of the curve
+/// (`proxy_starts` in the solver), and finishes on the state equations in
+/// coordinates that pass `P = 0` (a series for `|P| < 1/4`) with steps
+/// judged by their Newton corrections (`polish_state_p`). On 4ddcb16 23 of
+/// these 5000 fail; every one converges now, verifies and lies in the
+/// bracket.
+#[test]
+fn through_the_turn_s_move_every_solve_converges() {
+    let mut g = SplitMix64::new(7);
+    let (failed, worst_above) =
+        solve_on_the_curve(&mut g, 1.5, &[1e-10, 1e-9, 3e-9, 1e-8, 3e-8], 1000);
+    assert!(failed.is_empty(), "{} failed: {failed:?}", failed.len());
+    assert!(worst_above <= 0.25, "{worst_above}");
+}
+
+/// Solves `n` cases of [`on_the_curve`] per velocity across: the cases
+/// that return an error or fail verification, and how far up the bracket
+/// the others' `T` reach at most ([`in_bracket`] asserts it holds).
+fn solve_on_the_curve(
+    g: &mut SplitMix64,
+    rbar: f64,
+    acrosses: &[f64],
+    n: usize,
+) -> (Vec<(Vector3<f64>, Vector3<f64>)>, f64) {
+    let (mut failed, mut worst_above) = (Vec::new(), 0.0f64);
+    for &across in acrosses {
+        for _ in 0..n {
+            let (w0, z0) = on_the_curve(g, rbar, across);
+            match tangent::solve(&w0, &z0, rbar) {
+                Ok(s) if tangent::verify::verify(&s).check().is_ok() => {
+                    worst_above = worst_above.max(in_bracket(&w0, &z0, rbar, s.t_final()));
+                }
+                _ => failed.push((w0, z0)),
+            }
+        }
+    }
+    eprintln!(
+        "{} of {} fail; T reaches {worst_above:.2} of the way to the feasible bound",
+        failed.len(),
+        n * acrosses.len()
+    );
+    (failed, worst_above)
 }
 
 /// Data with the velocity along `w0` at the switching speed and a velocity

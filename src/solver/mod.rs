@@ -402,7 +402,7 @@ pub fn solve_portable<const N: usize>(
         p,
         rot,
         mut case,
-    } = solve_scaled(w0, z0, rbar, &scale, [mw, mz])?;
+    } = solve_scaled(w0, z0, rbar, &scale, [mw, mz], true)?;
     let t = scale.time_back(t_final);
     let p = p.map(|x| scale.rate_back(x));
     if let Case::BangBang(b) = &mut case {
@@ -512,9 +512,67 @@ fn colinear_start<const N: usize>(
     (s1 > 0.0 && p.is_finite()).then(|| (Complex::new(b.t_final * b.u_final, 0.0), p, im))
 }
 
+/// Starts for the double-double finish of planar data within rounding of
+/// the 1-D switching curve, from the solutions of planar data on the same
+/// side of it. There the solution's shape is set by the velocity across,
+/// `z_perp^2`, against the distance from the curve, `delta = z_along^2/2 -
+/// w_x`, which the components give in double-double but the f64 data only
+/// to an ulp of `w_x`: at `z_perp` near `sqrt|delta|` (1e-9 to 1e-8 of
+/// `z_along`) the control's turn moves from a sliver at the end of the
+/// move to a sliver before its start, and a start on the wrong side of
+/// that move (the f64 data's, or the 1-D law's) converges to nothing.
+/// The proxy is the f64 `w_x` nearest the components' `delta` on their
+/// side of the curve, with `z_along` rounded and the velocity across
+/// first scaled by `sqrt(delta_proxy / delta)` (so `z_perp^2 / delta`, the
+/// shape, is the data's; the rotation and `Im P`, both proportional to
+/// `z_perp` there, are scaled back), then as given. Each is solved in f64
+/// and its own finish (without proxies: `proxy` is false within one).
+/// Nothing where `proxy` is false, the data lie on the curve, or the data
+/// are not next to colinear.
+fn proxy_starts(
+    proxy: bool,
+    data: precise::Data,
+    [z1, zp]: [f64; 2],
+) -> impl Iterator<Item = (Complex<f64>, integrals::V2)> {
+    use dd::Dd;
+    // 2 delta, in double-double.
+    let twice_delta = |wx: Dd, z1: Dd| z1 * z1 - wx.scale(2.0);
+    let delta = twice_delta(data.wx, data.z[0]);
+    let near = proxy
+        && zp.abs() < tolerances::COLINEAR_START_BELOW * z1.abs()
+        && delta.hi != 0.0
+        && delta.hi.is_finite();
+    // The f64 w_x nearest the one at the components' delta, then stepped
+    // an ulp onto their side of the curve if it rounded across (w_x > 0).
+    let za = Dd::from(data.z[0].hi);
+    let mut wx = (za * za - delta).scale(0.5).hi;
+    if twice_delta(Dd::from(wx), za).hi * delta.hi <= 0.0 && wx > 0.0 {
+        let bits = wx.to_bits();
+        wx = f64::from_bits(if delta.hi < 0.0 { bits + 1 } else { bits - 1 });
+    }
+    let ratio = (twice_delta(Dd::from(wx), za).hi / delta.hi).sqrt();
+    let usable = near && ratio > 0.0 && ratio.is_finite();
+    let ratios = [ratio, 1.0].into_iter().take(if usable { 2 } else { 0 });
+    ratios.into_iter().filter_map(move |k| {
+        let (w2, z2) = (Vector2::new(wx, 0.0), Vector2::new(za.hi, zp * k));
+        let (mw, mz) = (w2.amax(), z2.amax());
+        let scale = Scale::of(mw, mz, 1.0);
+        let s = solve_scaled(&w2, &z2, 1.0, &scale, [mw, mz], false).ok()?;
+        let Case::Planar { p_normalized, .. } = s.case else {
+            return None;
+        };
+        let v = s.rot * scale.time_back(s.t_final);
+        Some((
+            Complex::new(v.re, v.im / k),
+            [p_normalized[0], p_normalized[1] / k],
+        ))
+    })
+}
+
 /// [`solve`] in the units of `scale`, where `rbar` and the time scale are
 /// near 1, given the data's largest components `[|w0|_max, |z0|_max]`
-/// (which `scale` was formed from).
+/// (which `scale` was formed from); `proxy` allows the double-double
+/// finish to start from [`proxy_starts`] (not within one of them).
 #[inline(always)]
 fn solve_scaled<const N: usize>(
     w0: &SVector<f64, N>,
@@ -522,6 +580,7 @@ fn solve_scaled<const N: usize>(
     rbar: f64,
     scale: &Scale,
     [mw, mz]: [f64; 2],
+    proxy: bool,
 ) -> Result<Scaled<N>, SolveError> {
     let rbar_s = scale.bound(rbar);
     let inv_rbar = 1.0 / rbar_s;
@@ -628,13 +687,18 @@ fn solve_scaled<const N: usize>(
                 // next to colinear, from the 1-D law's.
                 let (ws, zs) = scaled();
                 if let Some(q) = precise_data(&ws, &zs, rbar, z[1]).and_then(|data| {
-                    precise::polish(data, start.0, start.1).or_else(|| {
-                        let (v, p, im) = colinear_start(&ws, &zs, rbar, z)?;
-                        [start.1[1], im]
-                            .into_iter()
-                            .filter(|im| im.is_finite())
-                            .find_map(|im| precise::polish(data, v, [p, im]))
-                    })
+                    precise::polish(data, start.0, start.1)
+                        .or_else(|| {
+                            let (v, p, im) = colinear_start(&ws, &zs, rbar, z)?;
+                            [start.1[1], im]
+                                .into_iter()
+                                .filter(|im| im.is_finite())
+                                .find_map(|im| precise::polish(data, v, [p, im]))
+                        })
+                        .or_else(|| {
+                            proxy_starts(proxy, data, z)
+                                .find_map(|(v, p)| precise::polish(data, v, p))
+                        })
                 }) {
                     if q.t.is_finite() && q.t > 0.0 {
                         (t_final, rot, c.p, c.converged) = (q.t, q.v / nrm(q.v), q.p, true);
