@@ -380,6 +380,9 @@ fn through_the_turn_s_move_every_solve_converges() {
     assert!(worst_above <= 0.25, "{worst_above}");
 }
 
+/// 3-D data `(w0, z0)`.
+type Data = (Vector3<f64>, Vector3<f64>);
+
 /// Solves `n` cases of [`on_the_curve`] per velocity across: the cases
 /// that return an error or fail verification, and how far up the bracket
 /// the others' `T` reach at most ([`in_bracket`] asserts it holds).
@@ -388,7 +391,7 @@ fn solve_on_the_curve(
     rbar: f64,
     acrosses: &[f64],
     n: usize,
-) -> (Vec<(Vector3<f64>, Vector3<f64>)>, f64) {
+) -> (Vec<Data>, f64) {
     let (mut failed, mut worst_above) = (Vec::new(), 0.0f64);
     for &across in acrosses {
         for _ in 0..n {

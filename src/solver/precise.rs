@@ -722,12 +722,14 @@ fn polish_state_p(data: Data, v: Complex<f64>, p: V2) -> Option<(Polished, f64)>
 const SMALL_P_TERMS: usize = 64;
 
 /// `A`, `B` and their derivatives in `P` for `|P| < 1/4`, in double-double
-/// from the power series in `s` of `u = (1 + P s) g^(-1/2)`, `g = 1 + 2 a s
-/// + m s^2` (`a = Re P`, `m = |P|^2`), whose radius `1/|P|` exceeds 4:
-/// `g^(-1/2) = sum f_k s^k` with `f_0 = 1`, `f_(n+1) = -((2n + 1) a f_n + n
-/// m f_(n-1)) / (n + 1)` (from `2 g f' = -g' f`), differentiated in `a` and
-/// `m` term by term; `A = sum u_k / (k + 1)`, `B = sum u_k / ((k + 1)(k +
-/// 2))`. `None` for `|P| >= 1/4` or non-finite `P`.
+/// from the power series in `s` of `u = (1 + P s) g^(-1/2)`, where
+/// `g = 1 + 2 a s + m s^2` (`a = Re P`, `m = |P|^2`), whose radius `1/|P|`
+/// exceeds 4: `g^(-1/2) = sum f_k s^k` with `f_0 = 1` and
+/// `f_(n+1) = -((2n + 1) a f_n + n m f_(n-1)) / (n + 1)` (from
+/// `2 g f' = -g' f`), differentiated in `a` and `m` term by term, then
+/// `A = sum u_k / (k + 1)` and `B = sum u_k / ((k + 1)(k + 2))`. `None`
+/// for `|P| >= 1/4` or non-finite `P`.
+#[allow(clippy::needless_range_loop)] // indices of A, B and P, as written
 fn full_small(p: [Dd; 2]) -> Option<Full> {
     let (a, b) = (p[0], p[1]);
     let m = a * a + b * b;
