@@ -385,30 +385,65 @@ type Data = (Vector3<f64>, Vector3<f64>);
 
 /// Solves `n` cases of [`on_the_curve`] per velocity across: the cases
 /// that return an error or fail verification, and how far up the bracket
-/// the others' `T` reach at most ([`in_bracket`] asserts it holds).
+/// the others' `T` reach at most ([`in_bracket`] asserts it holds). Every
+/// tenth planar solution is also finished by the independent double-double
+/// reference of `tests/common` (its own quadrature of the moments, its own
+/// Newton on the exact data's reduction) from the solver's solution: where
+/// the reference converges (residual below 1e-26) its `T` must be the
+/// solver's to 4 eps, the accuracy of the root found (the bracket and
+/// `verify` judge whether it is the right one). Elsewhere (residual near
+/// 2e-16: its Newton cannot move along the near-null direction of the
+/// state equations, as in `tests/random_families.rs`) it says nothing;
+/// those must stay under a tenth of the sample.
 fn solve_on_the_curve(
     g: &mut SplitMix64,
     rbar: f64,
     acrosses: &[f64],
     n: usize,
 ) -> (Vec<Data>, f64) {
+    use common::{reduce_dd, reference_time_from_dd};
+    use tangent::{plane, Case};
     let (mut failed, mut worst_above) = (Vec::new(), 0.0f64);
+    let (mut agreed, mut inconclusive) = (0, 0);
     for &across in acrosses {
-        for _ in 0..n {
+        for k in 0..n {
             let (w0, z0) = on_the_curve(g, rbar, across);
             match tangent::solve(&w0, &z0, rbar) {
                 Ok(s) if tangent::verify::verify(&s).check().is_ok() => {
                     worst_above = worst_above.max(in_bracket(&w0, &z0, rbar, s.t_final()));
+                    let Case::Planar { p_normalized, .. } = s.case else {
+                        continue;
+                    };
+                    if k % 10 != 0 {
+                        continue;
+                    }
+                    let red = plane::reduce(&w0, &z0);
+                    let (wd, zd) = reduce_dd(&w0, &z0, red.z[1], rbar);
+                    let rot = [s.law.e.x, s.law.e.y];
+                    let (t_ref, res) =
+                        reference_time_from_dd(wd, zd, s.t_final(), rot, p_normalized);
+                    let t = s.t_final();
+                    if res >= 1e-26 {
+                        inconclusive += 1;
+                        continue;
+                    }
+                    assert!(
+                        ((t - t_ref) / t_ref).abs() <= 4.0 * f64::EPSILON,
+                        "T = {t} against {t_ref} (residual {res:e}) for {w0:?} {z0:?}"
+                    );
+                    agreed += 1;
                 }
                 _ => failed.push((w0, z0)),
             }
         }
     }
     eprintln!(
-        "{} of {} fail; T reaches {worst_above:.2} of the way to the feasible bound",
+        "{} of {} fail; T reaches {worst_above:.2} of the way to the feasible bound; \
+         the reference agrees on {agreed}, {inconclusive} inconclusive",
         failed.len(),
         n * acrosses.len()
     );
+    assert!(inconclusive * 10 <= agreed + inconclusive && agreed > 0);
     (failed, worst_above)
 }
 
