@@ -367,8 +367,9 @@ fn within_an_ulp_of_the_curve_the_side_is_the_data_s_own() {
 /// cases (3000 per cell) returned `NotConverged`; the double-double finish
 /// now also starts from planar data on the components' side of the curve
 /// (`proxy_starts` in the solver), and finishes on the state equations in
-/// coordinates that pass `P = 0` (a series for `|P| < 1/4`) with steps
-/// judged by their Newton corrections (`polish_state_p`). On 4ddcb16 23 of
+/// coordinates that pass `|P| = infinity` (`polish_state_q`) and `P = 0`
+/// (`polish_state_p`, a series for `|P| < 1/4`), with steps judged by
+/// their Newton corrections. On 4ddcb16 23 of
 /// these 5000 fail; every one converges now, verifies and lies in the
 /// bracket.
 #[test]

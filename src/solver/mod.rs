@@ -553,7 +553,7 @@ fn proxy_starts(
     let ratio = (twice_delta(Dd::from(wx), za).hi / delta.hi).sqrt();
     let usable = near && ratio > 0.0 && ratio.is_finite();
     let ratios = [ratio, 1.0].into_iter().take(if usable { 2 } else { 0 });
-    ratios.into_iter().filter_map(move |k| {
+    ratios.filter_map(move |k| {
         let (w2, z2) = (Vector2::new(wx, 0.0), Vector2::new(za.hi, zp * k));
         let (mw, mz) = (w2.amax(), z2.amax());
         let scale = Scale::of(mw, mz, 1.0);

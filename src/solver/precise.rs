@@ -66,6 +66,26 @@ impl Cd {
     }
 }
 
+impl From<Complex<f64>> for Cd {
+    fn from(c: Complex<f64>) -> Cd {
+        Cd {
+            re: Dd::from(c.re),
+            im: Dd::from(c.im),
+        }
+    }
+}
+
+/// `(v, P)` in the coordinates `(v P/|P|, 1/P)` of [`full_q`].
+fn to_q(v: Cd, p: [Dd; 2]) -> (Cd, [Dd; 2]) {
+    (v.mul(Cd { re: p[0], im: p[1] }.unit()), inverse(p))
+}
+
+/// The solution at `(v', q)`, the coordinates of [`full_q`]: `v = v' Q/|Q|`,
+/// `P = 1/Q`.
+fn finish_q((v, q): (Cd, [Dd; 2])) -> Polished {
+    finish(v.mul(Cd { re: q[0], im: q[1] }.unit()), inverse(q))
+}
+
 /// Below this `|P|` the moments are not evaluated here (the f64 closed
 /// forms divide by powers of `|P|`; [`Line`] uses quadrature there).
 const SMALL_P: f64 = 0.25;
@@ -604,13 +624,7 @@ fn polish_state(data: Data, v: Complex<f64>, p: V2) -> Option<(Polished, f64)> {
         }
         Some(newton_step(r, jac))
     };
-    let start = (
-        Cd {
-            re: Dd::from(v.re),
-            im: Dd::from(v.im),
-        },
-        inverse([Dd::from(p[0]), Dd::from(p[1])]),
-    );
+    let start = (Cd::from(v), inverse([Dd::from(p[0]), Dd::from(p[1])]));
     let ((v, q), rn) = newton(start, eval, step_vq, STATE_CONVERGED)?;
     Some((finish(v, inverse(q)), rn))
 }
@@ -623,21 +637,9 @@ fn polish_state(data: Data, v: Complex<f64>, p: V2) -> Option<(Polished, f64)> {
 /// cannot follow. The result and its residual.
 fn polish_state_q(data: Data, v: Complex<f64>, p: V2) -> Option<(Polished, f64)> {
     let inv_scale = 1.0 / data_scale(data)?;
-    let pd = Cd {
-        re: Dd::from(p[0]),
-        im: Dd::from(p[1]),
-    };
-    let v = Cd {
-        re: Dd::from(v.re),
-        im: Dd::from(v.im),
-    }
-    .mul(pd.unit());
-    let start = (v, inverse([pd.re, pd.im]));
-    let ((v, q), rn) =
-        newton_natural(start, |(v, q)| Some(state(data, v, &full_q(q)?, inv_scale)))?;
-    // v = v' Q/|Q|, P = 1/Q.
-    let v = v.mul(Cd { re: q[0], im: q[1] }.unit());
-    Some((finish(v, inverse(q)), rn))
+    let start = to_q(Cd::from(v), [Dd::from(p[0]), Dd::from(p[1])]);
+    let (x, rn) = newton_natural(start, |(v, q)| Some(state(data, v, &full_q(q)?, inv_scale)))?;
+    Some((finish_q(x), rn))
 }
 
 /// Newton on four equations in `(v, x)` (`x` complex), `eval` giving the
@@ -704,13 +706,7 @@ fn polish_state_p(data: Data, v: Complex<f64>, p: V2) -> Option<(Polished, f64)>
             full(p)
         }
     };
-    let start = (
-        Cd {
-            re: Dd::from(v.re),
-            im: Dd::from(v.im),
-        },
-        [Dd::from(p[0]), Dd::from(p[1])],
-    );
+    let start = (Cd::from(v), [Dd::from(p[0]), Dd::from(p[1])]);
     let ((v, p), rn) = newton_natural(start, |(v, p)| {
         Some(state(data, v, &moments(p)?, inv_scale))
     })?;
@@ -814,22 +810,12 @@ fn continued(data: Data) -> Option<Polished> {
     let super::Case::Planar { p_normalized, .. } = s.case else {
         return None;
     };
-    // v' = v P/|P| = T e P/|P|, q = 1/P.
+    // v = T e.
     let (t, e) = (s.t_final(), s.law.e);
+    let v = Cd::from(Complex::new(t * e.x, t * e.y));
     let pd = [Dd::from(p_normalized[0]), Dd::from(p_normalized[1])];
-    let v = Cd {
-        re: Dd::from(t * e.x),
-        im: Dd::from(t * e.y),
-    }
-    .mul(
-        Cd {
-            re: pd[0],
-            im: pd[1],
-        }
-        .unit(),
-    );
     let at_zp = |zp: Dd| Data { wx, z: [z1, zp] };
-    let (mut x, rn) = state_newton_q(at_zp(Dd::from(zp0)), (v, inverse(pd)))?;
+    let (mut x, rn) = state_newton_q(at_zp(Dd::from(zp0)), to_q(v, pd))?;
     if rn > STATE_CONVERGED {
         return None;
     }
@@ -838,10 +824,7 @@ fn continued(data: Data) -> Option<Polished> {
     let (mut at, mut step) = (0.0f64, -0.25f64);
     for _ in 0..CONTINUE_STEPS {
         if at <= goal {
-            // v = v' Q/|Q|, P = 1/Q.
-            let (v, q) = x;
-            let v = v.mul(Cd { re: q[0], im: q[1] }.unit());
-            return Some(finish(v, inverse(q)));
+            return Some(finish_q(x));
         }
         let next = (at + step).max(goal);
         let zn = if next == goal {
