@@ -158,7 +158,7 @@ const EXP_HALF: usize = 89;
 const EXP_BYTES: &Aligned<[u8]> = &Aligned(*include_bytes!("exp_table.bin"));
 
 /// `e^(j/256)` for `j = -EXP_HALF ..= EXP_HALF` as `(hi, lo)` pairs, then
-/// `1/6`, `1/24` and `1/120` ([`EXP_C`]): from [`build::exp_table`]
+/// `1/6`, `1/24` and `1/120` ([`EXP_C`]): from `build::exp_table`
 /// (Taylor series in double-double), compiled in (`exp_table.bin`);
 /// `embedded_exp_table_is_the_builders_output` rebuilds it and compares
 /// bit for bit (`TANGENT_REGENERATE_TABLES=1` rewrites the file).

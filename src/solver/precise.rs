@@ -87,7 +87,7 @@ fn finish_q((v, q): (Cd, [Dd; 2])) -> Polished {
 }
 
 /// Below this `|P|` the moments are not evaluated here (the f64 closed
-/// forms divide by powers of `|P|`; [`Line`] uses quadrature there).
+/// forms divide by powers of `|P|`; [`Line`](super::integrals::Line) uses quadrature there).
 const SMALL_P: f64 = 0.25;
 
 /// `A`, `B` and their derivatives in double-double.

@@ -18,7 +18,7 @@
 //! those to `P`: [`super::planar::newton_from_p`] takes its one step in `P`.
 //! A cell keeps its fit of `P` when the fit's shape residual
 //! `|G(fit) / G_data - 1|`, sampled at random points, is below
-//! [`FIT_RESIDUAL`] (1140 cells), else the same fit of `(xi, eta)` when
+//! `FIT_RESIDUAL` (1140 cells), else the same fit of `(xi, eta)` when
 //! that one is (10 cells about the fold), else none (the bang-bang edges
 //! `theta -> 0, pi`, where the map is not smooth, and the fold about
 //! `theta = pi/2` for `rho < 0`, where it is steep), and the caller then

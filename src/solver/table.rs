@@ -85,7 +85,7 @@ pub(crate) struct Table<S> {
 
 const START_BYTES: &Aligned<[u8]> = &Aligned(*include_bytes!("start_table.bin"));
 
-/// The start table, as built by [`Table::build`].
+/// The start table, as built by `Table::build` (test builds only).
 static TABLE: Table<&'static [[f64; 2]]> = Table {
     node: pairs_of(START_BYTES),
     rho_step: RHO_STEP,
@@ -113,7 +113,7 @@ const EDGE_G: f64 = 3e-5;
 
 const EDGE_BYTES: &Aligned<[u8]> = &Aligned(*include_bytes!("edge_table.bin"));
 
-/// The edge chart, as built by [`Edge::build`].
+/// The edge chart, as built by `Edge::build` (test builds only).
 static EDGE: Edge<&'static [[f64; 2]]> = Edge {
     node: pairs_of(EDGE_BYTES),
 };
