@@ -526,11 +526,9 @@ fn colinear_start<const N: usize>(
 /// first scaled by `sqrt(delta_proxy / delta)` (so `z_perp^2 / delta`, the
 /// shape, is the data's; the rotation and `Im P`, both proportional to
 /// `z_perp` there, are scaled back), then as given. Each is solved in f64
-/// and its own finish (without proxies: `proxy` is false within one).
-/// Nothing where `proxy` is false, the data lie on the curve, or the data
-/// are not next to colinear.
+/// and its own finish (without proxies). Nothing where the data lie on
+/// the curve or are not next to colinear.
 fn proxy_starts(
-    proxy: bool,
     data: precise::Data,
     [z1, zp]: [f64; 2],
 ) -> impl Iterator<Item = (Complex<f64>, integrals::V2)> {
@@ -538,8 +536,7 @@ fn proxy_starts(
     // 2 delta, in double-double.
     let twice_delta = |wx: Dd, z1: Dd| z1 * z1 - wx.scale(2.0);
     let delta = twice_delta(data.wx, data.z[0]);
-    let near = proxy
-        && zp.abs() < tolerances::COLINEAR_START_BELOW * z1.abs()
+    let near = zp.abs() < tolerances::COLINEAR_START_BELOW * z1.abs()
         && delta.hi != 0.0
         && delta.hi.is_finite();
     // The f64 w_x nearest the one at the components' delta, then stepped
@@ -696,8 +693,11 @@ fn solve_scaled<const N: usize>(
                                 .find_map(|im| precise::polish(data, v, [p, im]))
                         })
                         .or_else(|| {
-                            proxy_starts(proxy, data, z)
-                                .find_map(|(v, p)| precise::polish(data, v, p))
+                            // Not within a proxy's own solve: it would recurse.
+                            if !proxy {
+                                return None;
+                            }
+                            proxy_starts(data, z).find_map(|(v, p)| precise::polish(data, v, p))
                         })
                 }) {
                     if q.t.is_finite() && q.t > 0.0 {

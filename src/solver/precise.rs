@@ -658,24 +658,22 @@ fn newton_natural(
     start: (Cd, [Dd; 2]),
     eval: impl Fn((Cd, [Dd; 2])) -> Option<([Dd; 4], [[Dd; 4]; 4])>,
 ) -> Option<((Cd, [Dd; 2]), f64)> {
-    let norm = |x: &[Dd; 4]| x.iter().map(|x| x.hi * x.hi).sum::<f64>().sqrt();
-    let correction = |jac: [[Dd; 4]; 4], r: &[Dd; 4]| solve4(jac, [-r[0], -r[1], -r[2], -r[3]]);
     let mut x = start;
     let (mut r, mut jac) = eval(x)?;
     for _ in 0..MAX_STEPS {
-        if norm(&r) <= STATE_CONVERGED {
+        if norm4(&r) <= STATE_CONVERGED {
             break;
         }
-        let Some(dx) = correction(jac, &r) else {
+        let Some(dx) = correction(&r, jac) else {
             break;
         };
-        let size = norm(&dx);
+        let size = norm4(&dx);
         let mut lambda = 1.0;
         let mut next = None;
         for _ in 0..MAX_HALVINGS {
             let trial = step_vq(x, &dx, lambda);
             if let Some((rt, jt)) = eval(trial) {
-                let shorter = correction(jac, &rt).map(|d| norm(&d));
+                let shorter = correction(&rt, jac).map(|d| norm4(&d));
                 if shorter.is_some_and(|n| n < (1.0 - lambda / 4.0) * size) {
                     next = Some((trial, rt, jt));
                     break;
@@ -688,7 +686,7 @@ fn newton_natural(
         };
         (x, r, jac) = n;
     }
-    Some((x, norm(&r)))
+    Some((x, norm4(&r)))
 }
 
 /// Newton on the four state equations in `(v, P)` itself, with the moments
@@ -699,13 +697,8 @@ fn newton_natural(
 /// result and its residual.
 fn polish_state_p(data: Data, v: Complex<f64>, p: V2) -> Option<(Polished, f64)> {
     let inv_scale = 1.0 / data_scale(data)?;
-    let moments = |p: [Dd; 2]| {
-        if (p[0] * p[0] + p[1] * p[1]).hi < SMALL_P * SMALL_P {
-            full_small(p)
-        } else {
-            full(p)
-        }
-    };
+    // The series below |P| = 1/4 (None at and beyond it), the closed forms there.
+    let moments = |p: [Dd; 2]| full_small(p).or_else(|| full(p));
     let start = (Cd::from(v), [Dd::from(p[0]), Dd::from(p[1])]);
     let ((v, p), rn) = newton_natural(start, |(v, p)| {
         Some(state(data, v, &moments(p)?, inv_scale))
@@ -861,8 +854,17 @@ fn state_newton_q(data: Data, start: (Cd, [Dd; 2])) -> Option<((Cd, [Dd; 2]), f6
 
 /// The residual's size and the Newton step `-jac^-1 r`.
 fn newton_step(r: [Dd; 4], jac: [[Dd; 4]; 4]) -> (f64, Option<[Dd; 4]>) {
-    let rn = r.iter().map(|x| x.hi * x.hi).sum::<f64>().sqrt();
-    (rn, solve4(jac, [-r[0], -r[1], -r[2], -r[3]]))
+    (norm4(&r), correction(&r, jac))
+}
+
+/// The Euclidean norm of a residual or step, from the leading parts.
+fn norm4(x: &[Dd; 4]) -> f64 {
+    x.iter().map(|x| x.hi * x.hi).sum::<f64>().sqrt()
+}
+
+/// The Newton correction `-jac^-1 r`; `None` when `jac` is singular.
+fn correction(r: &[Dd; 4], jac: [[Dd; 4]; 4]) -> Option<[Dd; 4]> {
+    solve4(jac, [-r[0], -r[1], -r[2], -r[3]])
 }
 
 /// `(v, q) + l s`, for Newton in `(v, q)`.
