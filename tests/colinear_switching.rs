@@ -170,7 +170,7 @@ fn next_to_the_switching_curve_the_minimum_time_is_forward_accurate() {
             reference_time_from(w, z, t, [s2.law.e.x, s2.law.e.y], p_normalized)
         });
         assert!(
-            res < 1e-26,
+            res < common::CERTIFIED_RESIDUAL,
             "no double-double root near T = {t} (residual {res:e}) for {what}"
         );
         let err = ((t - t_ref) / t_ref).abs();
@@ -424,7 +424,7 @@ fn solve_on_the_curve(
                     let (t_ref, res) =
                         reference_time_from_dd(wd, zd, s.t_final(), rot, p_normalized);
                     let t = s.t_final();
-                    if res >= 1e-26 {
+                    if res >= common::CERTIFIED_RESIDUAL {
                         inconclusive += 1;
                         continue;
                     }

@@ -6,7 +6,7 @@ mod common;
 
 use common::{
     family, reduce_dd, reference_time, reference_time_dd, reference_time_from,
-    reference_time_from_dd, FAMILIES,
+    reference_time_from_dd, CERTIFIED_RESIDUAL, FAMILIES,
 };
 use tangent::{plane, solve, verify, Case};
 
@@ -173,13 +173,17 @@ fn reference_errors(name: &str, seed: u64) -> Vec<Compared> {
             // level; from the solver's, at the switching surface, Newton
             // cannot move far along the near-null direction of the state
             // equations, and the residual stays near rounding of f64.
-            let limit = if own.is_some() { 1e-26 } else { 1e-15 };
+            let limit = if own.is_some() {
+                CERTIFIED_RESIDUAL
+            } else {
+                1e-15
+            };
             assert!(
                 res < limit,
                 "{name}: reference residual {res:e} after its last step for {w0:?} {z0:?}"
             );
             Compared {
-                certified: res < 1e-26,
+                certified: res < CERTIFIED_RESIDUAL,
                 error: (s.t_final() - t_ref).abs() / t_ref,
                 surface: (z[0] / w[0].sqrt() + std::f64::consts::SQRT_2).hypot(z[1] / w[0].sqrt()),
                 independent: own.is_some(),

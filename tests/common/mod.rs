@@ -611,6 +611,11 @@ pub fn reference_time_dd(wd: [D; 2], zd: [D; 2]) -> Option<(f64, f64)> {
     Some(finish(u, wd, zd))
 }
 
+/// A state residual of the reference's Newton below which its root is
+/// certified: far below the ~1e-16 at which Newton stops when it cannot
+/// move along the near-null direction, so a root of the data given.
+pub const CERTIFIED_RESIDUAL: f64 = 1e-26;
+
 /// Newton in double-double on the data's state equations from `u`:
 /// `(T, residual after the final step)`.
 fn finish(u: [D; 4], w: [D; 2], z: [D; 2]) -> (f64, f64) {
